@@ -1,0 +1,56 @@
+//! Finding and reading NASA's check-case files on disk (the CLI's and the tests' side of
+//! the boundary: the library itself only takes text).
+
+use std::path::{Path, PathBuf};
+
+/// Where the NASA data is looked for when neither `--data` nor `ALOFT_NESC_DATA` is given,
+/// relative to the working directory (the project root).
+pub const DEFAULT_DATA_DIR: &str = "../shared/nesc";
+
+/// The data folder: `explicit`, else `$ALOFT_NESC_DATA`, else [`DEFAULT_DATA_DIR`].
+pub fn data_dir(explicit: Option<&str>) -> PathBuf {
+    explicit
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("ALOFT_NESC_DATA").map(PathBuf::from))
+        .unwrap_or_else(|| PathBuf::from(DEFAULT_DATA_DIR))
+}
+
+/// Check that `dir` looks like NASA's data folder (it holds `Atmospheric_checkcases/`).
+pub fn check_data_dir(dir: &Path) -> Result<(), String> {
+    let cases = dir.join("Atmospheric_checkcases");
+    if cases.is_dir() {
+        Ok(())
+    } else {
+        Err(format!(
+            "no NASA check-case data at {} (looked for the folder {}). Point aloft at the folder \
+             that holds Atmospheric_checkcases/ with --data DIR or the ALOFT_NESC_DATA environment \
+             variable; the data is NASA's NESC 6-DOF check-case set (NASA/TM-2015-218675, \
+             nescacademy.nasa.gov/flightsim).",
+            dir.display(),
+            cases.display()
+        ))
+    }
+}
+
+/// The `(file name, text)` of every NASA tool file of case `id` in `folder` under
+/// `dir/Atmospheric_checkcases/`. An absent folder gives an empty list (the case then
+/// reports no data); an unreadable file is an error naming it.
+pub fn case_files(dir: &Path, id: &str, folder: &str) -> Result<Vec<(String, String)>, String> {
+    let path = dir.join("Atmospheric_checkcases").join(folder);
+    if !path.is_dir() {
+        return Ok(Vec::new());
+    }
+    let entries = std::fs::read_dir(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut files = Vec::new();
+    for entry in entries {
+        let entry = entry.map_err(|e| format!("{}: {e}", path.display()))?;
+        let name = entry.file_name().to_string_lossy().into_owned();
+        if aloft::check::tool_from_file_name(id, &name).is_some() {
+            let p = entry.path();
+            let text = std::fs::read_to_string(&p).map_err(|e| format!("{}: {e}", p.display()))?;
+            files.push((name, text));
+        }
+    }
+    files.sort();
+    Ok(files)
+}

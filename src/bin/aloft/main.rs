@@ -1,0 +1,152 @@
+//! The aloft command line.
+//!
+//! ```text
+//! aloft verify [--data DIR] [--case ID]... [--json]
+//! aloft run SCENARIO.json [--csv OUT]
+//! aloft cases
+//! ```
+//!
+//! Exit status: 0 when every case that has data passes, 1 when any fails, 2 on bad usage
+//! or unreadable input.
+
+mod data;
+
+use std::process::ExitCode;
+use std::time::Instant;
+
+use aloft::check::{self, Report};
+use aloft::sim::Simulation;
+
+const USAGE: &str = "\
+usage:
+  aloft verify [--data DIR] [--case ID]... [--json]
+      Run the NESC check-cases (default: all defined) and compare them with NASA's data.
+      DIR is the folder that holds Atmospheric_checkcases/ (default: $ALOFT_NESC_DATA,
+      else ../shared/nesc). Case ids are NASA's: 01 ... 10.
+  aloft run SCENARIO.json [--csv OUT]
+      Run a scenario file to its duration and write its time history as CSV (to OUT, or
+      to standard output).
+  aloft cases
+      List the defined check-cases.";
+
+fn main() -> ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let result = match args.first().map(String::as_str) {
+        Some("verify") => verify(&args[1..]),
+        Some("run") => run(&args[1..]),
+        Some("cases") if args.len() == 1 => {
+            for id in check::case_ids() {
+                let s = check::case_scenario(id).map(|s| s.name).unwrap_or_default();
+                println!("{id}  {s}");
+            }
+            Ok(ExitCode::SUCCESS)
+        }
+        Some("-h" | "--help" | "help") => {
+            println!("{USAGE}");
+            Ok(ExitCode::SUCCESS)
+        }
+        Some(other) => Err(format!("unknown command '{other}'")),
+        None => Err("no command given".to_string()),
+    };
+    match result {
+        Ok(code) => code,
+        Err(msg) => {
+            eprintln!("aloft: {msg}\n\n{USAGE}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Take the value after a flag.
+fn value<'a>(args: &'a [String], i: &mut usize, flag: &str) -> Result<&'a str, String> {
+    *i += 1;
+    args.get(*i)
+        .map(String::as_str)
+        .filter(|v| !v.starts_with("--"))
+        .ok_or_else(|| format!("{flag} needs a value"))
+}
+
+fn verify(args: &[String]) -> Result<ExitCode, String> {
+    let mut data_arg = None;
+    let mut ids: Vec<String> = Vec::new();
+    let mut json = false;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--data" => data_arg = Some(value(args, &mut i, "--data")?),
+            "--case" => ids.push(value(args, &mut i, "--case")?.to_string()),
+            "--json" => json = true,
+            other => return Err(format!("verify: unknown argument '{other}'")),
+        }
+        i += 1;
+    }
+    if ids.is_empty() {
+        ids = check::case_ids().into_iter().map(String::from).collect();
+    }
+    // Validate every id before running anything.
+    let mut scenarios = Vec::new();
+    for id in &ids {
+        scenarios.push(check::case_scenario(id).map_err(|e| e.to_string())?);
+    }
+    let dir = data::data_dir(data_arg);
+    data::check_data_dir(&dir)?;
+    let start = Instant::now();
+    let mut cases = Vec::new();
+    for (id, scenario) in ids.iter().zip(&scenarios) {
+        let folder = &scenario
+            .verification
+            .as_ref()
+            .ok_or_else(|| format!("case {id} has no verification section"))?
+            .folder;
+        let files = data::case_files(&dir, id, folder)?;
+        let report = check::verify_case(id, &files).map_err(|e| e.to_string())?;
+        cases.push(report);
+    }
+    let report = Report { cases };
+    let seconds = start.elapsed().as_secs_f64();
+    if json {
+        println!("{}", report.to_json());
+    } else {
+        print!("{}", report.to_text(Some(seconds)));
+    }
+    Ok(if report.passed() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(1)
+    })
+}
+
+fn run(args: &[String]) -> Result<ExitCode, String> {
+    let mut file = None;
+    let mut csv = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--csv" => csv = Some(value(args, &mut i, "--csv")?),
+            other if other.starts_with("--") => return Err(format!("run: unknown argument '{other}'")),
+            other if file.is_none() => file = Some(other),
+            other => return Err(format!("run: unexpected argument '{other}'")),
+        }
+        i += 1;
+    }
+    let file = file.ok_or("run: no scenario file given")?;
+    let text = std::fs::read_to_string(file).map_err(|e| format!("{file}: {e}"))?;
+    let mut sim = Simulation::from_json(&text).map_err(|e| format!("{file}: {e}"))?;
+    let start = Instant::now();
+    sim.run().map_err(|e| format!("{file}: {e}"))?;
+    let elapsed = start.elapsed().as_secs_f64();
+    let out = sim.recorder().to_csv();
+    match csv {
+        Some(path) => {
+            std::fs::write(path, out).map_err(|e| format!("{path}: {e}"))?;
+            eprintln!(
+                "aloft: {} ran to t = {} s in {elapsed:.3} s; {} samples written to {path}",
+                sim.scenario().name,
+                sim.time(),
+                sim.recorder().len()
+            );
+        }
+        None => print!("{out}"),
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,205 @@
+//! The family test and the quality figures of one case.
+//!
+//! On our output grid (the 10 Hz grid of the NASA files), for each compared channel:
+//! - every NASA tool is interpolated to our sample times (wrapping angles);
+//! - `distance` = max over time and tools of |ours − tool|;
+//! - `diameter` = max over time and pairs of tools of |tool_a − tool_b|;
+//! - pass when distance ≤ diameter + floor. The diameter is measured from printed values
+//!   of models that each implement the standard constants slightly differently, so it is
+//!   known only to a resolution; the floor is that resolution, the largest of:
+//!   - the effect on this channel of the NASA tools' own spread in the US 1976 constants
+//!     ([`super::TOOL_ATMOSPHERE_SPREAD`]), from a second run of the case with aloft's
+//!     atmosphere dispersed by that spread;
+//!   - the print resolution of the tools' files, [`PRINT_RESOLUTION`] of the channel's magnitude;
+//!   - a floor written in the case file with its reason (for channels that are zero by
+//!     symmetry, or a constant a tool rounds);
+//! - `max_err` = max over time of |ours − median of the tools| and `t_max_err` its time;
+//! - `envelope` = max over time of the farthest tool from the median; `ratio` = max_err / envelope;
+//! - `rmse[tool]` = RMS of ours − tool over the common times, `rmse_avg` their mean.
+
+use std::collections::BTreeMap;
+
+use serde::Serialize;
+
+use super::reference::ToolData;
+use crate::math::wrap_deg;
+use crate::scenario::VerificationSpec;
+use crate::sim::{channel, Recorder};
+
+/// Figures for one channel of one case.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ChannelReport {
+    /// S-119 channel name.
+    pub name: String,
+    /// Unit of every figure below.
+    pub unit: String,
+    /// Max over time and tools of |ours − tool|.
+    pub distance: f64,
+    /// Max over time and pairs of tools of |tool_a − tool_b|.
+    pub diameter: f64,
+    /// The resolution added to the diameter (see the module documentation).
+    pub floor: f64,
+    /// Which rule set the floor: `"atmosphere"`, `"print"` or `"written"`.
+    pub floor_basis: String,
+    /// Max over time of |ours − median|.
+    pub max_err: f64,
+    /// Time of `max_err`, s.
+    pub t_max_err: f64,
+    /// Max over time of the farthest tool from the median.
+    pub envelope: f64,
+    /// `max_err / envelope`; `None` when the envelope is 0.
+    pub ratio: Option<f64>,
+    /// Mean of `rmse` over the tools.
+    pub rmse_avg: f64,
+    /// RMS of ours − tool, per tool.
+    pub rmse: BTreeMap<String, f64>,
+    /// Tools compared on this channel.
+    pub tools: Vec<String>,
+    /// The family test.
+    pub pass: bool,
+}
+
+/// Difference of two channel values (wrapped for angles).
+#[inline]
+fn diff(a: f64, b: f64, wraps: bool) -> f64 {
+    if wraps {
+        wrap_deg(a - b)
+    } else {
+        a - b
+    }
+}
+
+fn median(values: &mut [f64]) -> f64 {
+    values.sort_by(f64::total_cmp);
+    let n = values.len();
+    if n % 2 == 1 {
+        values[n / 2]
+    } else {
+        0.5 * (values[n / 2 - 1] + values[n / 2])
+    }
+}
+
+/// Relative print resolution of the NASA files: the full-precision tools print 12 or
+/// more significant digits (sim04 writes `31.3219424786`, sim01 `2.095564632546E7`), so
+/// values that agree to 1e-11 of their magnitude cannot be told apart.
+pub const PRINT_RESOLUTION: f64 = 1e-11;
+
+/// Whether `tool` is left out of `channel` by the case file.
+#[must_use]
+pub fn is_excluded(spec: &VerificationSpec, tool: &str, channel: &str) -> bool {
+    spec.exclude
+        .iter()
+        .any(|e| e.tool == tool && (e.channels.is_empty() || e.channels.iter().any(|c| c == channel)))
+}
+
+/// Compare one channel of our recording with the tools that report it.
+/// Returns `None` when no tool reports the channel.
+#[must_use]
+///
+/// `dispersed` is the same case run with the atmosphere dispersed by the tools' spread in
+/// the standard's constants; its distance from `ours` is one of the floors.
+pub fn compare_channel(
+    ours: &Recorder,
+    dispersed: &Recorder,
+    name: &str,
+    tools: &[&ToolData],
+    spec: &VerificationSpec,
+) -> Option<ChannelReport> {
+    let def = channel(name)?;
+    let wraps = def.wraps;
+    let our = ours.channel(name)?;
+    let atmosphere_floor = our
+        .iter()
+        .zip(dispersed.channel(name)?)
+        .map(|(a, b)| diff(*a, *b, wraps).abs())
+        .fold(0.0, f64::max);
+    let times = ours.time();
+    let tools: Vec<(&ToolData, &[f64])> = tools
+        .iter()
+        .filter(|t| !is_excluded(spec, &t.tool, name))
+        .filter_map(|t| t.column(name).map(|c| (*t, c)))
+        .collect();
+    if tools.is_empty() {
+        return None;
+    }
+    let n_tools = tools.len();
+    let mut distance: f64 = 0.0;
+    let mut diameter: f64 = 0.0;
+    let mut max_err: f64 = 0.0;
+    let mut t_max_err = 0.0;
+    let mut envelope: f64 = 0.0;
+    let mut sq = vec![0.0; n_tools];
+    let mut count = vec![0usize; n_tools];
+    let mut vals: Vec<Option<f64>> = vec![None; n_tools];
+    let mut unwrapped: Vec<f64> = Vec::with_capacity(n_tools);
+    let mut magnitude: f64 = 0.0;
+    for (&t, &y) in times.iter().zip(our) {
+        for (slot, (td, col)) in vals.iter_mut().zip(&tools) {
+            *slot = td.sample(col, t, wraps);
+        }
+        unwrapped.clear();
+        let reference = vals.iter().flatten().next().copied();
+        let Some(reference) = reference else { continue };
+        for (i, v) in vals.iter().enumerate() {
+            let Some(v) = *v else { continue };
+            let d = diff(y, v, wraps).abs();
+            distance = distance.max(d);
+            magnitude = magnitude.max(v.abs());
+            sq[i] += d * d;
+            count[i] += 1;
+            unwrapped.push(reference + diff(v, reference, wraps));
+            for w in vals[i + 1..].iter().flatten() {
+                diameter = diameter.max(diff(v, *w, wraps).abs());
+            }
+        }
+        let m = median(&mut unwrapped);
+        let e = diff(y, m, wraps).abs();
+        if e > max_err {
+            max_err = e;
+            t_max_err = t;
+        }
+        for v in &unwrapped {
+            envelope = envelope.max((v - m).abs());
+        }
+    }
+    let mut rmse = BTreeMap::new();
+    for (i, (td, _)) in tools.iter().enumerate() {
+        if count[i] > 0 {
+            rmse.insert(td.tool.clone(), (sq[i] / count[i] as f64).sqrt());
+        }
+    }
+    let rmse_avg = if rmse.is_empty() {
+        0.0
+    } else {
+        rmse.values().sum::<f64>() / rmse.len() as f64
+    };
+    let written = spec
+        .floors
+        .iter()
+        .find(|f| f.channel == name)
+        .map_or(0.0, |f| f.value);
+    let print = PRINT_RESOLUTION * magnitude;
+    let (floor, floor_basis) = [
+        (atmosphere_floor, "atmosphere"),
+        (print, "print"),
+        (written, "written"),
+    ]
+    .into_iter()
+    .fold((0.0, "print"), |best, c| if c.0 > best.0 { c } else { best });
+    Some(ChannelReport {
+        name: name.to_string(),
+        unit: def.unit.to_string(),
+        distance,
+        diameter,
+        floor,
+        floor_basis: floor_basis.to_string(),
+        max_err,
+        t_max_err,
+        envelope,
+        ratio: (envelope > 0.0).then(|| max_err / envelope),
+        rmse_avg,
+        rmse,
+        tools: tools.iter().map(|(t, _)| t.tool.clone()).collect(),
+        pass: distance <= diameter + floor,
+    })
+}

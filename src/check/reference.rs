@@ -1,0 +1,199 @@
+//! Reading NASA's check-case CSV files.
+//!
+//! The files are heterogeneous: each tool writes its own subset of columns, one writes a
+//! duplicate column, one writes float32 time stamps, one drifts by 1e-11 s. This reader
+//! takes them as they are: columns by name (the first of duplicates wins), times as
+//! written (resampling happens in the comparison).
+
+use crate::error::{Error, Result};
+
+/// One NASA tool's time history for one case.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ToolData {
+    /// Tool number as in the file name (`"05"` for `Atmos_01_sim_05.csv`).
+    pub tool: String,
+    /// Sample times, s, as written.
+    pub time: Vec<f64>,
+    /// Columns other than time, by name, in file order.
+    pub columns: Vec<(String, Vec<f64>)>,
+}
+
+impl ToolData {
+    /// A column by name.
+    #[must_use]
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
+        self.columns
+            .iter()
+            .find(|(n, _)| n == name)
+            .map(|(_, v)| v.as_slice())
+    }
+
+    /// Parse a NASA CSV. `source` names the file in error messages.
+    ///
+    /// # Errors
+    /// [`Error::Data`] with the line number for an empty file, a header without `time`,
+    /// a row with the wrong number of fields, a field that is not a number, or times
+    /// that go backwards.
+    pub fn parse(tool: &str, source: &str, text: &str) -> Result<Self> {
+        let err = |line: usize, message: String| Error::Data {
+            file: source.to_string(),
+            line,
+            message,
+        };
+        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
+        let (_, header) = lines.next().ok_or_else(|| err(0, "the file is empty".into()))?;
+        let names: Vec<&str> = header.split(',').map(|s| s.trim().trim_matches('"')).collect();
+        let time_col = names
+            .iter()
+            .position(|n| *n == "time")
+            .ok_or_else(|| err(1, "the header has no 'time' column".into()))?;
+        // Keep the first occurrence of each name.
+        let mut keep: Vec<(usize, &str)> = Vec::new();
+        for (i, n) in names.iter().enumerate() {
+            if i != time_col && !n.is_empty() && !keep.iter().any(|(_, k)| k == n) {
+                keep.push((i, n));
+            }
+        }
+        let mut time = Vec::new();
+        let mut cols: Vec<Vec<f64>> = vec![Vec::new(); keep.len()];
+        let mut fields: Vec<f64> = Vec::with_capacity(names.len());
+        for (idx, line) in lines {
+            let lineno = idx + 1;
+            fields.clear();
+            for (j, f) in line.split(',').enumerate() {
+                let f = f.trim();
+                let v: f64 = f.parse().map_err(|_| {
+                    err(
+                        lineno,
+                        format!(
+                            "field {} ('{}') is not a number: '{f}'",
+                            j + 1,
+                            names.get(j).unwrap_or(&"?")
+                        ),
+                    )
+                })?;
+                fields.push(v);
+            }
+            if fields.len() != names.len() {
+                return Err(err(
+                    lineno,
+                    format!("{} fields, but the header has {}", fields.len(), names.len()),
+                ));
+            }
+            let t = fields[time_col];
+            if let Some(&last) = time.last() {
+                if t < last {
+                    return Err(err(lineno, format!("time goes backwards ({t} after {last})")));
+                }
+            }
+            time.push(t);
+            for (c, (i, _)) in cols.iter_mut().zip(&keep) {
+                c.push(fields[*i]);
+            }
+        }
+        if time.is_empty() {
+            return Err(err(0, "the file has a header but no data".into()));
+        }
+        Ok(Self {
+            tool: tool.to_string(),
+            time,
+            columns: keep.iter().map(|(_, n)| n.to_string()).zip(cols).collect(),
+        })
+    }
+
+    /// The value of column `values` (sampled at `self.time`) at time `t`, by linear
+    /// interpolation (wrapping at ±180 when `wraps`). `None` outside the recorded span,
+    /// allowing 1e-4 s of slack at the ends for float32 time stamps.
+    #[must_use]
+    pub fn sample(&self, values: &[f64], t: f64, wraps: bool) -> Option<f64> {
+        const SLACK: f64 = 1e-4;
+        let times = &self.time;
+        let (first, last) = (times[0], times[times.len() - 1]);
+        if t < first - SLACK || t > last + SLACK {
+            return None;
+        }
+        let i = times.partition_point(|&x| x <= t);
+        if i == 0 {
+            return Some(values[0]);
+        }
+        if i == times.len() {
+            return Some(values[times.len() - 1]);
+        }
+        let (t0, t1) = (times[i - 1], times[i]);
+        let (v0, v1) = (values[i - 1], values[i]);
+        if t1 == t0 {
+            return Some(v1);
+        }
+        let frac = (t - t0) / (t1 - t0);
+        if wraps {
+            Some(crate::math::wrap_deg(v0 + frac * crate::math::wrap_deg(v1 - v0)))
+        } else {
+            Some(v0 + frac * (v1 - v0))
+        }
+    }
+}
+
+/// The tool number in a NASA file name, `Atmos_<case>_sim_<nn>.csv` → `nn`, if the name
+/// belongs to `case_id`.
+#[must_use]
+pub fn tool_from_file_name(case_id: &str, file_name: &str) -> Option<String> {
+    let rest = file_name.strip_prefix(&format!("Atmos_{case_id}_sim_"))?;
+    let tool = rest.strip_suffix(".csv")?;
+    (!tool.is_empty() && tool.chars().all(|c| c.is_ascii_digit())).then(|| tool.to_string())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_duplicates_and_float32_times() {
+        let text = "time,a,b,a\n0.0,1,2,1\n0.009999999776482582,2,3,9\n";
+        let d = ToolData::parse("05", "x.csv", text).unwrap();
+        assert_eq!(d.column("a").unwrap(), &[1.0, 2.0]);
+        assert_eq!(d.column("b").unwrap(), &[2.0, 3.0]);
+        assert_eq!(d.columns.len(), 2);
+        assert!((d.sample(d.column("a").unwrap(), 0.01, false).unwrap() - 2.0).abs() < 1e-6);
+        assert_eq!(d.sample(d.column("a").unwrap(), 0.5, false), None);
+    }
+
+    #[test]
+    fn interpolates_angles_across_the_wrap() {
+        let d = ToolData::parse("01", "x.csv", "time,yaw\n0,179\n1,-179\n").unwrap();
+        let v = d.sample(d.column("yaw").unwrap(), 0.25, true).unwrap();
+        assert!((v - 179.5).abs() < 1e-12, "{v}");
+        let v = d.sample(d.column("yaw").unwrap(), 0.75, true).unwrap();
+        assert!((v + 179.5).abs() < 1e-12, "{v}");
+    }
+
+    #[test]
+    fn errors_name_file_and_line() {
+        let e = ToolData::parse("01", "Atmos_01_sim_01.csv", "time,a\n0,1\n0.1,x\n").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "Atmos_01_sim_01.csv: line 3: field 2 ('a') is not a number: 'x'"
+        );
+        let e = ToolData::parse("01", "f.csv", "time,a\n0,1,2\n").unwrap_err();
+        assert!(
+            e.to_string().contains("line 2: 3 fields, but the header has 2"),
+            "{e}"
+        );
+        let e = ToolData::parse("01", "f.csv", "a,b\n").unwrap_err();
+        assert!(e.to_string().contains("no 'time' column"));
+        assert!(ToolData::parse("01", "f.csv", "").is_err());
+    }
+
+    #[test]
+    fn tool_numbers_from_file_names() {
+        assert_eq!(
+            tool_from_file_name("01", "Atmos_01_sim_05.csv").as_deref(),
+            Some("05")
+        );
+        assert_eq!(
+            tool_from_file_name("13p1", "Atmos_13p1_sim_02.csv").as_deref(),
+            Some("02")
+        );
+        assert_eq!(tool_from_file_name("01", "Atmos_10_sim_05.csv"), None);
+        assert_eq!(tool_from_file_name("01", "Atmos_01_sim_05.txt"), None);
+    }
+}

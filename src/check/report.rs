@@ -1,0 +1,155 @@
+//! The verification report: JSON for machines, a table for people.
+
+use std::fmt::Write as _;
+
+use serde::Serialize;
+
+use super::{CaseReport, Status};
+
+/// The report of a verification run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Report {
+    /// One entry per case, in the order asked for.
+    pub cases: Vec<CaseReport>,
+}
+
+impl Report {
+    /// Whether every case that has data passes.
+    #[must_use]
+    pub fn passed(&self) -> bool {
+        self.cases.iter().all(|c| c.status != Status::Fail)
+    }
+
+    /// The report as one JSON object.
+    #[must_use]
+    pub fn to_json(&self) -> String {
+        serde_json::to_string(self).expect("a report always serialises")
+    }
+
+    /// The readable table of every case followed by the summary line.
+    #[must_use]
+    pub fn to_text(&self, seconds: Option<f64>) -> String {
+        let mut s = String::new();
+        for c in &self.cases {
+            s.push_str(&format_case_table(c));
+            s.push('\n');
+        }
+        s.push_str(&format_summary(self, seconds));
+        s.push('\n');
+        s
+    }
+}
+
+fn status_word(s: Status) -> &'static str {
+    match s {
+        Status::Pass => "PASS",
+        Status::Fail => "FAIL",
+        Status::NoData => "NO DATA",
+    }
+}
+
+/// Compact number for the table: 4 significant digits.
+fn num(x: f64) -> String {
+    if x == 0.0 {
+        "0".to_string()
+    } else if !x.is_finite() {
+        "-".to_string()
+    } else {
+        format!("{x:.3e}")
+    }
+}
+
+/// One case as a table: a title line, then one row per channel.
+#[must_use]
+pub fn format_case_table(c: &CaseReport) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "Case {} - {}: {} (tools {})",
+        c.id,
+        c.name,
+        status_word(c.status),
+        if c.tools.is_empty() {
+            "none".to_string()
+        } else {
+            c.tools.join(" ")
+        }
+    );
+    if c.status == Status::NoData {
+        let _ = writeln!(
+            s,
+            "  no NASA data for this case in the data folder; the case ran (digest {})",
+            c.digest
+        );
+        return s;
+    }
+    for e in &c.excluded {
+        let what = if e.channels.is_empty() {
+            "all channels".to_string()
+        } else {
+            e.channels.join(", ")
+        };
+        let _ = writeln!(s, "  sim {} left out of {}: {}", e.tool, what, e.reason);
+    }
+    let _ = writeln!(
+        s,
+        "  {:<34} {:<8} {:>10} {:>10} {:>10} {:>10} {:>7} {:>10} {:>6} {:>10}  result",
+        "channel",
+        "unit",
+        "distance",
+        "diameter",
+        "floor",
+        "max_err",
+        "at t",
+        "envelope",
+        "ratio",
+        "rmse_avg",
+    );
+    for ch in &c.channels {
+        let _ = writeln!(
+            s,
+            "  {:<34} {:<8} {:>10} {:>10} {:>10} {:>10} {:>7.1} {:>10} {:>6} {:>10}  {}",
+            ch.name,
+            ch.unit,
+            num(ch.distance),
+            num(ch.diameter),
+            num(ch.floor),
+            num(ch.max_err),
+            ch.t_max_err,
+            num(ch.envelope),
+            ch.ratio.map_or("-".to_string(), |r| format!("{r:.2}")),
+            num(ch.rmse_avg),
+            if ch.pass { "pass" } else { "FAIL" }
+        );
+    }
+    for m in &c.missing {
+        let _ = writeln!(s, "  {m:<34} no tool reports this channel: FAIL");
+    }
+    s
+}
+
+/// The one-line summary.
+#[must_use]
+pub fn format_summary(r: &Report, seconds: Option<f64>) -> String {
+    let count = |st: Status| r.cases.iter().filter(|c| c.status == st).count();
+    let channels: usize = r.cases.iter().map(|c| c.channels.len()).sum();
+    let passed_channels: usize = r
+        .cases
+        .iter()
+        .map(|c| c.channels.iter().filter(|x| x.pass).count())
+        .sum();
+    let mut s = format!(
+        "{}: {} cases: {} pass, {} fail, {} no data; {}/{} channels pass",
+        if r.passed() { "VERIFIED" } else { "NOT VERIFIED" },
+        r.cases.len(),
+        count(Status::Pass),
+        count(Status::Fail),
+        count(Status::NoData),
+        passed_channels,
+        channels
+    );
+    if let Some(t) = seconds {
+        let _ = write!(s, " ({t:.2} s)");
+    }
+    s
+}

@@ -1,0 +1,345 @@
+//! Rigid-body equations of motion on a rotating planet, and everything derived from the
+//! state at output time.
+//!
+//! # Formulation
+//! aloft integrates in the Earth-centred inertial frame (ECI, aligned with ECEF at t = 0).
+//! The state is
+//!
+//! | slots  | symbol      | meaning                                                      |
+//! |--------|-------------|--------------------------------------------------------------|
+//! | 0..3   | `p_eci`     | position of the centre of mass, ECI, m                       |
+//! | 3..6   | `v_eci`     | inertial velocity, ECI, m/s                                  |
+//! | 6..10  | `q_eci_from_b` | attitude quaternion, scalar first (w, x, y, z)            |
+//! | 10..13 | `w_b_i`     | body angular rate relative to inertial space, body axes, rad/s |
+//!
+//! and the equations are
+//!
+//! ```text
+//! dp/dt = v
+//! dv/dt = g(p) + q ⊗ (F_b / m) ⊗ q*          gravitation + specific contact force
+//! dq/dt = ½ q ⊗ (0, ω_b/i)
+//! dω/dt = J⁻¹ (M_b − ω × J ω)
+//! ```
+//!
+//! Centrifugal and Coriolis effects are not forces here: they appear when the inertial
+//! state is expressed relative to the rotating planet (`p_ecef = R3(ω_e t) p_eci`,
+//! `v_rel = v − ω_e × p`). Aerodynamics see the velocity relative to the air mass,
+//! `v_air = v_rel − wind`, and the body rate relative to the air mass (the planet),
+//! `ω_b/e = ω_b/i − C_b←i ω_e`.
+//!
+//! The quaternion is normalised wherever it is used, and the integrators project it back
+//! to unit norm after every step.
+
+use crate::atmosphere::{AirState, Atmosphere};
+use crate::earth::{Ellipsoid, Geodetic};
+use crate::gravity::Gravity;
+use crate::math::{euler_321, f, quat_rate, DMat3, DQuat, DVec3};
+use crate::vehicle::{FlightCondition, Loads, Vehicle};
+use crate::wind::Wind;
+
+/// Number of rigid-body states.
+pub const N_RIGID: usize = 13;
+
+/// The environment a vehicle flies in.
+#[derive(Clone, Debug)]
+pub struct Planet {
+    /// Shape and rotation.
+    pub shape: Ellipsoid,
+    /// Gravitation.
+    pub gravity: Gravity,
+    /// Atmosphere.
+    pub atmosphere: Atmosphere,
+    /// Wind.
+    pub wind: Wind,
+}
+
+/// Frame the initial body rates are given relative to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RateFrame {
+    /// Relative to inertial space.
+    Inertial,
+    /// Relative to the planet (zero means "turning with the launch site").
+    Earth,
+    /// Relative to the local NED frame (zero means "holding attitude relative to the
+    /// local horizon", which includes the transport rate).
+    Ned,
+}
+
+/// Initial conditions, SI.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct InitialConditions {
+    /// Geodetic position.
+    pub position: Geodetic,
+    /// Velocity relative to the planet, NED, m/s.
+    pub v_ned: DVec3,
+    /// Euler angles (yaw, pitch, roll) from NED to body, rad.
+    pub euler: DVec3,
+    /// Body angular rate (p, q, r), body axes, rad/s, relative to `rate_frame`.
+    pub body_rate: DVec3,
+    /// What `body_rate` is relative to.
+    pub rate_frame: RateFrame,
+}
+
+/// The rigid-body state, unpacked.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RigidBody {
+    /// Position, ECI, m.
+    pub p_eci: DVec3,
+    /// Inertial velocity, ECI, m/s.
+    pub v_eci: DVec3,
+    /// Attitude of the body relative to ECI: `v_eci = q_eci_from_b * v_b`.
+    pub q_eci_from_b: DQuat,
+    /// Body rate relative to inertial space, body axes, rad/s.
+    pub w_b_i: DVec3,
+}
+
+impl RigidBody {
+    /// Read from the first [`N_RIGID`] slots of a state vector.
+    #[must_use]
+    #[inline]
+    pub fn from_slice(x: &[f64]) -> Self {
+        Self {
+            p_eci: DVec3::new(x[0], x[1], x[2]),
+            v_eci: DVec3::new(x[3], x[4], x[5]),
+            q_eci_from_b: DQuat::from_xyzw(x[7], x[8], x[9], x[6]),
+            w_b_i: DVec3::new(x[10], x[11], x[12]),
+        }
+    }
+
+    /// Write into the first [`N_RIGID`] slots of a state vector.
+    #[inline]
+    pub fn write(&self, x: &mut [f64]) {
+        x[0..3].copy_from_slice(&self.p_eci.to_array());
+        x[3..6].copy_from_slice(&self.v_eci.to_array());
+        let q = self.q_eci_from_b;
+        x[6..10].copy_from_slice(&[q.w, q.x, q.y, q.z]);
+        x[10..13].copy_from_slice(&self.w_b_i.to_array());
+    }
+
+    /// The state at t = 0 for the given initial conditions (ECI = ECEF at t = 0).
+    #[must_use]
+    pub fn from_initial(planet: &Planet, ic: &InitialConditions) -> Self {
+        let shape = &planet.shape;
+        let g = ic.position;
+        let p = shape.to_ecef(&g);
+        let c_ecef_from_ned = Ellipsoid::c_ecef_from_ned(g.lat, g.lon);
+        let v = c_ecef_from_ned * ic.v_ned + shape.omega_vec().cross(p);
+        let c_b_from_ned = crate::math::dcm_b_from_ned(ic.euler.x, ic.euler.y, ic.euler.z);
+        let c_eci_from_b = c_ecef_from_ned * c_b_from_ned.transpose();
+        let q = DQuat::from_mat3(&c_eci_from_b).normalize();
+        let w_b_i = match ic.rate_frame {
+            RateFrame::Inertial => ic.body_rate,
+            RateFrame::Earth => ic.body_rate + q.inverse() * shape.omega_vec(),
+            RateFrame::Ned => {
+                let w_ned_i = shape.earth_rate_ned(g.lat) + shape.transport_rate_ned(&g, ic.v_ned);
+                ic.body_rate + c_b_from_ned * w_ned_i
+            }
+        };
+        Self {
+            p_eci: p,
+            v_eci: v,
+            q_eci_from_b: q,
+            w_b_i,
+        }
+    }
+}
+
+/// A vehicle in its environment: the system the integrators advance.
+#[derive(Clone, Debug)]
+pub struct Model {
+    /// The environment.
+    pub planet: Planet,
+    /// The vehicle.
+    pub vehicle: Vehicle,
+    j_inv: DMat3,
+}
+
+/// The flight condition and loads at one state, computed once and shared by the
+/// derivative and the outputs.
+#[derive(Clone, Copy, Debug)]
+struct Evaluation {
+    rb: RigidBody,
+    q: DQuat,
+    p_ecef: DVec3,
+    c_ecef_from_eci: DMat3,
+    v_rel_eci: DVec3,
+    fc: FlightCondition,
+    loads: Loads,
+}
+
+impl Model {
+    /// Combine a planet and a vehicle.
+    #[must_use]
+    pub fn new(planet: Planet, vehicle: Vehicle) -> Self {
+        let j_inv = vehicle.mass.inertia.inverse();
+        Self {
+            planet,
+            vehicle,
+            j_inv,
+        }
+    }
+
+    /// Number of states.
+    #[must_use]
+    pub fn dim(&self) -> usize {
+        N_RIGID
+    }
+
+    #[inline]
+    fn evaluate(&self, t: f64, x: &[f64]) -> Evaluation {
+        let rb = RigidBody::from_slice(x);
+        let q = rb.q_eci_from_b.normalize();
+        let shape = &self.planet.shape;
+        let c_ecef_from_eci = shape.c_ecef_from_eci(t);
+        let p_ecef = c_ecef_from_eci * rb.p_eci;
+        let position = shape.to_geodetic(p_ecef);
+        let omega = shape.omega_vec();
+        let v_rel_eci = rb.v_eci - omega.cross(rb.p_eci);
+        let wind_ned = self.planet.wind.wind_ned(&position, t);
+        let v_air_eci = if wind_ned == DVec3::ZERO {
+            v_rel_eci
+        } else {
+            let c_ecef_from_ned = Ellipsoid::c_ecef_from_ned(position.lat, position.lon);
+            v_rel_eci - c_ecef_from_eci.transpose() * (c_ecef_from_ned * wind_ned)
+        };
+        let q_inv = q.inverse();
+        let v_air_b = q_inv * v_air_eci;
+        let air = self.planet.atmosphere.air(position.alt);
+        let airspeed = v_air_b.length();
+        let (alpha, beta) = if airspeed > 0.0 {
+            (
+                f::atan2(v_air_b.z, v_air_b.x),
+                f::asin((v_air_b.y / airspeed).clamp(-1.0, 1.0)),
+            )
+        } else {
+            (0.0, 0.0)
+        };
+        let fc = FlightCondition {
+            time: t,
+            position,
+            air,
+            v_air_b,
+            airspeed,
+            alpha,
+            beta,
+            qbar: 0.5 * air.density * airspeed * airspeed,
+            mach: airspeed / air.speed_of_sound,
+            w_b_air: rb.w_b_i - q_inv * omega,
+        };
+        let loads = self.vehicle.aero_loads(&fc);
+        Evaluation {
+            rb,
+            q,
+            p_ecef,
+            c_ecef_from_eci,
+            v_rel_eci,
+            fc,
+            loads,
+        }
+    }
+
+    /// The state derivative `dx = f(t, x)`. Pure; allocation-free.
+    #[inline]
+    pub fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        let e = self.evaluate(t, x);
+        let m = &self.vehicle.mass;
+        let a = self.planet.gravity.acceleration(e.rb.p_eci) + e.q * (e.loads.force / m.mass);
+        let w = e.rb.w_b_i;
+        let j = m.inertia;
+        let w_dot = self.j_inv * (e.loads.moment - w.cross(j * w));
+        let q_dot = quat_rate(e.rb.q_eci_from_b, w);
+        dx[0..3].copy_from_slice(&e.rb.v_eci.to_array());
+        dx[3..6].copy_from_slice(&a.to_array());
+        dx[6..10].copy_from_slice(&[q_dot.w, q_dot.x, q_dot.y, q_dot.z]);
+        dx[10..13].copy_from_slice(&w_dot.to_array());
+    }
+
+    /// Restore invariants after a step: unit quaternion.
+    #[inline]
+    pub fn project(&self, x: &mut [f64]) {
+        let n = f::sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]);
+        for v in &mut x[6..10] {
+            *v /= n;
+        }
+    }
+
+    /// Everything derived from the state at time `t`.
+    #[must_use]
+    pub fn outputs(&self, t: f64, x: &[f64]) -> Outputs {
+        let e = self.evaluate(t, x);
+        let shape = &self.planet.shape;
+        let g = e.fc.position;
+        let c_ecef_from_ned = Ellipsoid::c_ecef_from_ned(g.lat, g.lon);
+        let c_ned_from_eci = c_ecef_from_ned.transpose() * e.c_ecef_from_eci;
+        let v_ned = c_ned_from_eci * e.v_rel_eci;
+        let c_b_from_ned = (c_ned_from_eci * DMat3::from_quat(e.q)).transpose();
+        let (yaw, pitch, roll) = euler_321(&c_b_from_ned);
+        let w_b_e = e.fc.w_b_air;
+        Outputs {
+            time: t,
+            p_eci: e.rb.p_eci,
+            v_eci: e.rb.v_eci,
+            q_eci_from_b: e.q,
+            p_ecef: e.p_ecef,
+            position: g,
+            v_ned,
+            euler: DVec3::new(yaw, pitch, roll),
+            w_b_i: e.rb.w_b_i,
+            w_b_e,
+            gravity: self.planet.gravity.acceleration(e.rb.p_eci).length(),
+            air: e.fc.air,
+            airspeed: e.fc.airspeed,
+            alpha: e.fc.alpha,
+            beta: e.fc.beta,
+            mach: e.fc.mach,
+            qbar: e.fc.qbar,
+            aero: e.loads,
+            specific_energy: 0.5 * e.v_rel_eci.length_squared() + self.planet.gravity.potential(e.rb.p_eci)
+                - 0.5 * shape.omega_vec().cross(e.rb.p_eci).length_squared(),
+        }
+    }
+}
+
+/// Quantities derived from the state at one instant. SI units, radians.
+#[derive(Clone, Copy, Debug)]
+pub struct Outputs {
+    /// Time, s.
+    pub time: f64,
+    /// Position, ECI, m.
+    pub p_eci: DVec3,
+    /// Inertial velocity, ECI, m/s.
+    pub v_eci: DVec3,
+    /// Attitude relative to ECI (unit quaternion).
+    pub q_eci_from_b: DQuat,
+    /// Position, ECEF, m.
+    pub p_ecef: DVec3,
+    /// Geodetic position.
+    pub position: Geodetic,
+    /// Velocity relative to the planet, local NED, m/s.
+    pub v_ned: DVec3,
+    /// Euler angles (yaw, pitch, roll) relative to local NED, rad.
+    pub euler: DVec3,
+    /// Body rate relative to inertial space, body axes, rad/s.
+    pub w_b_i: DVec3,
+    /// Body rate relative to the planet, body axes, rad/s.
+    pub w_b_e: DVec3,
+    /// Magnitude of the gravitation (no centrifugal term), m/s².
+    pub gravity: f64,
+    /// Air state.
+    pub air: AirState,
+    /// True airspeed, m/s.
+    pub airspeed: f64,
+    /// Angle of attack, rad.
+    pub alpha: f64,
+    /// Sideslip, rad.
+    pub beta: f64,
+    /// Mach number.
+    pub mach: f64,
+    /// Dynamic pressure, Pa.
+    pub qbar: f64,
+    /// Aerodynamic loads (body axes, about the centre of mass).
+    pub aero: Loads,
+    /// Mechanical energy per unit mass in the rotating frame (the Jacobi integral):
+    /// ½|v_rel|² + U_gravitation − ½|ω × r|², J/kg. Constant for a dragless body.
+    pub specific_energy: f64,
+}

@@ -1,0 +1,366 @@
+//! Time integrators: classic fixed-step Runge–Kutta 4 and adaptive Dormand–Prince 5(4)
+//! with error control and dense output.
+//!
+//! Both work on flat `f64` state slices through [`OdeSystem`] and own all their scratch
+//! buffers, so a step never allocates.
+
+mod tableau;
+
+pub use tableau::{DormandPrince54, Rk4Tableau};
+
+/// A first-order ODE system `dx/dt = f(t, x)` with an optional projection onto its
+/// invariant manifold (for example a unit quaternion) after each step.
+pub trait OdeSystem {
+    /// Number of states.
+    fn dim(&self) -> usize;
+    /// Write `f(t, x)` into `dx`.
+    fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]);
+    /// Restore invariants after an accepted step. Default: nothing.
+    fn project(&self, _x: &mut [f64]) {}
+}
+
+impl OdeSystem for crate::dynamics::Model {
+    fn dim(&self) -> usize {
+        crate::dynamics::Model::dim(self)
+    }
+    fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]) {
+        crate::dynamics::Model::derivative(self, t, x, dx);
+    }
+    fn project(&self, x: &mut [f64]) {
+        crate::dynamics::Model::project(self, x);
+    }
+}
+
+/// Classic fourth-order Runge–Kutta with a fixed step.
+#[derive(Clone, Debug)]
+pub struct Rk4 {
+    k: [Vec<f64>; 4],
+    tmp: Vec<f64>,
+}
+
+impl Rk4 {
+    /// Scratch for a system of `n` states.
+    #[must_use]
+    pub fn new(n: usize) -> Self {
+        Self {
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+        }
+    }
+
+    /// One step of size `h` from `(t, x)`; the result goes to `out` (which may not alias `x`).
+    pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &S, t: f64, h: f64, x: &[f64], out: &mut [f64]) {
+        let [k1, k2, k3, k4] = &mut self.k;
+        let tmp = &mut self.tmp;
+        let c = Rk4Tableau::C;
+        let w = Rk4Tableau::B;
+        sys.derivative(t, x, k1);
+        axpy(tmp, x, h * Rk4Tableau::A[1][0], k1);
+        sys.derivative(t + c[1] * h, tmp, k2);
+        axpy(tmp, x, h * Rk4Tableau::A[2][1], k2);
+        sys.derivative(t + c[2] * h, tmp, k3);
+        axpy(tmp, x, h * Rk4Tableau::A[3][2], k3);
+        sys.derivative(t + c[3] * h, tmp, k4);
+        for i in 0..x.len() {
+            out[i] = x[i] + h * (w[0] * k1[i] + w[1] * k2[i] + w[2] * k3[i] + w[3] * k4[i]);
+        }
+        sys.project(out);
+    }
+}
+
+/// `out = x + a * k`.
+#[inline]
+fn axpy(out: &mut [f64], x: &[f64], a: f64, k: &[f64]) {
+    for ((o, xi), ki) in out.iter_mut().zip(x).zip(k) {
+        *o = xi + a * ki;
+    }
+}
+
+/// Error-control settings of [`DormandPrince`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tolerances {
+    /// Relative tolerance.
+    pub rtol: f64,
+    /// Absolute tolerance (same units as the states).
+    pub atol: f64,
+    /// Largest step, s.
+    pub max_step: f64,
+    /// First step tried, s.
+    pub initial_step: f64,
+}
+
+/// Adaptive Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5):
+/// fifth-order solution with local extrapolation, fourth-order embedded error estimate,
+/// the standard step-size controller, and the 4th-order continuous extension for dense
+/// output anywhere inside the last step.
+#[derive(Clone, Debug)]
+pub struct DormandPrince {
+    tol: Tolerances,
+    k: [Vec<f64>; 7],
+    tmp: Vec<f64>,
+    y_new: Vec<f64>,
+    /// Dense-output coefficients of the last accepted step (Hairer's rcont1..5).
+    dense: [Vec<f64>; 5],
+    /// Start and size of the last accepted step.
+    t_old: f64,
+    h_old: f64,
+    /// Next step to try.
+    h: f64,
+    /// k[0] holds f(t, x) of the current state.
+    fsal_valid: bool,
+    /// Counters for reports.
+    pub accepted: u64,
+    /// Rejected steps.
+    pub rejected: u64,
+}
+
+/// Why an adaptive step could not be taken.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    /// The controller asked for a step below the resolution of t.
+    StepTooSmall {
+        /// Time of the failure.
+        t: f64,
+        /// The step asked for.
+        h: f64,
+    },
+    /// The derivative produced NaN or infinity.
+    NonFinite {
+        /// Time of the failure.
+        t: f64,
+    },
+}
+
+impl DormandPrince {
+    /// Scratch for a system of `n` states.
+    #[must_use]
+    pub fn new(n: usize, tol: Tolerances) -> Self {
+        Self {
+            tol,
+            k: std::array::from_fn(|_| vec![0.0; n]),
+            tmp: vec![0.0; n],
+            y_new: vec![0.0; n],
+            dense: std::array::from_fn(|_| vec![0.0; n]),
+            t_old: 0.0,
+            h_old: 0.0,
+            h: tol.initial_step.min(tol.max_step),
+            fsal_valid: false,
+            accepted: 0,
+            rejected: 0,
+        }
+    }
+
+    /// Forget the derivative cache (call after changing the state or the system from outside).
+    pub fn reset(&mut self) {
+        self.fsal_valid = false;
+        self.h = self.tol.initial_step.min(self.tol.max_step);
+    }
+
+    /// Start time and size of the last accepted step.
+    #[must_use]
+    pub fn last_step(&self) -> (f64, f64) {
+        (self.t_old, self.h_old)
+    }
+
+    /// Take one accepted step from `(t, x)`, updating both in place. Rejected attempts are
+    /// retried with a smaller step. Returns the step size taken.
+    ///
+    /// # Errors
+    /// [`StepError`] when the step size underflows or the derivative is not finite; `t`
+    /// and `x` are then unchanged.
+    pub fn step<S: OdeSystem + ?Sized>(
+        &mut self,
+        sys: &S,
+        t: &mut f64,
+        x: &mut [f64],
+    ) -> Result<f64, StepError> {
+        let (a, c, e) = (&DormandPrince54::A, &DormandPrince54::C, &DormandPrince54::E);
+        let n = x.len();
+        if !self.fsal_valid {
+            sys.derivative(*t, x, &mut self.k[0]);
+            if !all_finite(&self.k[0]) {
+                return Err(StepError::NonFinite { t: *t });
+            }
+            self.fsal_valid = true;
+        }
+        loop {
+            let h = self.h.min(self.tol.max_step);
+            if h <= f64::EPSILON * t.abs().max(1.0) * 16.0 {
+                return Err(StepError::StepTooSmall { t: *t, h });
+            }
+            for s in 1..7 {
+                for (i, (out, xi)) in self.tmp.iter_mut().zip(x.iter()).enumerate() {
+                    let acc: f64 = a[s][..s].iter().zip(&self.k).map(|(aj, kj)| aj * kj[i]).sum();
+                    *out = xi + h * acc;
+                }
+                sys.derivative(*t + c[s] * h, &self.tmp, &mut self.k[s]);
+            }
+            // Stage 7 is evaluated at the 5th-order solution, so tmp holds y_new.
+            self.y_new.copy_from_slice(&self.tmp);
+            let mut err2 = 0.0;
+            let mut finite = all_finite(&self.y_new) && all_finite(&self.k[6]);
+            for (i, (xi, yi)) in x.iter().zip(&self.y_new).enumerate() {
+                let ei = h * e.iter().zip(&self.k).map(|(es, ks)| es * ks[i]).sum::<f64>();
+                let sc = self.tol.atol + self.tol.rtol * xi.abs().max(yi.abs());
+                let r = ei / sc;
+                err2 += r * r;
+                finite &= ei.is_finite();
+            }
+            let err = f::sqrt(err2 / n as f64);
+            if !finite {
+                // Treat as a failed step: shrink hard and retry.
+                self.h = h * 0.1;
+                self.rejected += 1;
+                continue;
+            }
+            if err <= 1.0 {
+                // Accept. Dense output from the unprojected step.
+                for (i, xi) in x.iter().enumerate() {
+                    let ydiff = self.y_new[i] - xi;
+                    let bspl = h * self.k[0][i] - ydiff;
+                    let d: f64 = DormandPrince54::D
+                        .iter()
+                        .zip(&self.k)
+                        .map(|(ds, ks)| ds * ks[i])
+                        .sum();
+                    self.dense[0][i] = *xi;
+                    self.dense[1][i] = ydiff;
+                    self.dense[2][i] = bspl;
+                    self.dense[3][i] = ydiff - h * self.k[6][i] - bspl;
+                    self.dense[4][i] = h * d;
+                }
+                self.t_old = *t;
+                self.h_old = h;
+                x.copy_from_slice(&self.y_new);
+                *t += h;
+                // FSAL: f(t+h, y_new) is k7, unless the projection moved the state.
+                sys.project(x);
+                if x == &self.y_new[..] {
+                    self.k.swap(0, 6);
+                } else {
+                    sys.derivative(*t, x, &mut self.k[0]);
+                }
+                let fac = if err == 0.0 {
+                    5.0
+                } else {
+                    (0.9 * f::pow(err, -0.2)).clamp(0.2, 5.0)
+                };
+                self.h = h * fac;
+                self.accepted += 1;
+                return Ok(h);
+            }
+            self.rejected += 1;
+            self.h = h * (0.9 * f::pow(err, -0.2)).clamp(0.2, 1.0);
+        }
+    }
+
+    /// Dense output at time `t` inside the last accepted step, written to `out`
+    /// (4th-order continuous extension; exact at both ends of the step).
+    pub fn interpolate(&self, t: f64, out: &mut [f64]) {
+        let theta = if self.h_old == 0.0 {
+            1.0
+        } else {
+            (t - self.t_old) / self.h_old
+        };
+        let theta1 = 1.0 - theta;
+        let d = &self.dense;
+        for (i, o) in out.iter_mut().enumerate() {
+            *o = d[0][i] + theta * (d[1][i] + theta1 * (d[2][i] + theta * (d[3][i] + theta1 * d[4][i])));
+        }
+    }
+}
+
+fn all_finite(x: &[f64]) -> bool {
+    x.iter().all(|v| v.is_finite())
+}
+
+use crate::math::f;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Harmonic oscillator x'' = −x, exact solution (cos t, −sin t).
+    struct Oscillator;
+    impl OdeSystem for Oscillator {
+        fn dim(&self) -> usize {
+            2
+        }
+        fn derivative(&self, _t: f64, x: &[f64], dx: &mut [f64]) {
+            dx[0] = x[1];
+            dx[1] = -x[0];
+        }
+    }
+
+    fn rk4_error(h: f64) -> f64 {
+        let mut rk = Rk4::new(2);
+        let mut x = vec![1.0, 0.0];
+        let mut out = vec![0.0; 2];
+        let n = (10.0 / h).round() as usize;
+        for i in 0..n {
+            rk.step(&Oscillator, i as f64 * h, h, &x, &mut out);
+            x.copy_from_slice(&out);
+        }
+        let t = n as f64 * h;
+        ((x[0] - t.cos()).powi(2) + (x[1] + t.sin()).powi(2)).sqrt()
+    }
+
+    #[test]
+    fn rk4_is_fourth_order() {
+        let (e1, e2) = (rk4_error(0.1), rk4_error(0.05));
+        let order = (e1 / e2).log2();
+        assert!((order - 4.0).abs() < 0.1, "observed order {order}");
+    }
+
+    #[test]
+    fn dopri_fixed_step_is_fifth_order_and_dense_output_is_accurate() {
+        // Force fixed steps with huge tolerances and max_step = h.
+        let run = |h: f64| {
+            let tol = Tolerances {
+                rtol: 1e3,
+                atol: 1e3,
+                max_step: h,
+                initial_step: h,
+            };
+            let mut dp = DormandPrince::new(2, tol);
+            let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
+            let mut dense_err: f64 = 0.0;
+            let mut mid = vec![0.0; 2];
+            while t < 10.0 - 1e-9 {
+                dp.step(&Oscillator, &mut t, &mut x).unwrap();
+                let (t0, hh) = dp.last_step();
+                let tm = t0 + 0.37 * hh;
+                dp.interpolate(tm, &mut mid);
+                dense_err = dense_err.max((mid[0] - tm.cos()).abs());
+            }
+            (
+                ((x[0] - t.cos()).powi(2) + (x[1] + t.sin()).powi(2)).sqrt(),
+                dense_err,
+            )
+        };
+        let (e1, d1) = run(0.2);
+        let (e2, d2) = run(0.1);
+        let order = (e1 / e2).log2();
+        assert!((order - 5.0).abs() < 0.25, "observed order {order}");
+        // The continuous extension is 4th order: its error shrinks at least 2^4.
+        assert!((d1 / d2).log2() > 3.8, "dense order {}", (d1 / d2).log2());
+    }
+
+    #[test]
+    fn dopri_meets_its_tolerance() {
+        let tol = Tolerances {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_step: 10.0,
+            initial_step: 0.01,
+        };
+        let mut dp = DormandPrince::new(2, tol);
+        let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
+        while t < 20.0 {
+            dp.step(&Oscillator, &mut t, &mut x).unwrap();
+        }
+        let err = ((x[0] - t.cos()).powi(2) + (x[1] + t.sin()).powi(2)).sqrt();
+        assert!(err < 1e-8, "global error {err}");
+        assert!(dp.accepted < 2000 && dp.accepted > 20, "{} steps", dp.accepted);
+    }
+}

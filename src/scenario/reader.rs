@@ -1,0 +1,193 @@
+//! A small reader over `serde_json::Value` that knows where it is, so every error names
+//! the field (`vehicle.inertia.ixx`) and unknown keys are reported instead of ignored.
+
+use std::cell::RefCell;
+
+use serde_json::{Map, Value};
+
+use crate::error::{Error, Result};
+use crate::math::DVec3;
+use crate::units::{parse_quantity, Dimension};
+
+/// A JSON object being read, with its path and the keys read so far.
+pub(crate) struct Obj<'a> {
+    map: &'a Map<String, Value>,
+    path: String,
+    seen: RefCell<Vec<&'static str>>,
+}
+
+/// Join a parent path and a key.
+pub(crate) fn join(path: &str, key: &str) -> String {
+    if path.is_empty() {
+        key.to_string()
+    } else {
+        format!("{path}.{key}")
+    }
+}
+
+fn type_name(v: &Value) -> &'static str {
+    match v {
+        Value::Null => "null",
+        Value::Bool(_) => "a boolean",
+        Value::Number(_) => "a number",
+        Value::String(_) => "a string",
+        Value::Array(_) => "an array",
+        Value::Object(_) => "an object",
+    }
+}
+
+impl<'a> Obj<'a> {
+    /// Read `v` as an object at `path`.
+    pub(crate) fn new(v: &'a Value, path: &str) -> Result<Self> {
+        match v {
+            Value::Object(map) => Ok(Self {
+                map,
+                path: path.to_string(),
+                seen: RefCell::new(Vec::new()),
+            }),
+            other => Err(Error::scenario(
+                if path.is_empty() { "(top level)" } else { path },
+                format!("expected an object, found {}", type_name(other)),
+            )),
+        }
+    }
+
+    pub(crate) fn path(&self, key: &str) -> String {
+        join(&self.path, key)
+    }
+
+    pub(crate) fn err(&self, key: &str, message: impl Into<String>) -> Error {
+        Error::scenario(self.path(key), message)
+    }
+
+    /// The raw value of `key`, if present (null counts as absent).
+    pub(crate) fn get(&self, key: &'static str) -> Option<&'a Value> {
+        self.seen.borrow_mut().push(key);
+        self.map.get(key).filter(|v| !v.is_null())
+    }
+
+    pub(crate) fn require(&self, key: &'static str) -> Result<&'a Value> {
+        self.get(key)
+            .ok_or_else(|| self.err(key, "required field is missing"))
+    }
+
+    pub(crate) fn obj(&self, key: &'static str) -> Result<Obj<'a>> {
+        Obj::new(self.require(key)?, &self.path(key))
+    }
+
+    pub(crate) fn opt_obj(&self, key: &'static str) -> Result<Option<Obj<'a>>> {
+        self.get(key).map(|v| Obj::new(v, &self.path(key))).transpose()
+    }
+
+    pub(crate) fn string(&self, key: &'static str) -> Result<&'a str> {
+        let v = self.require(key)?;
+        v.as_str()
+            .ok_or_else(|| self.err(key, format!("expected a string, found {}", type_name(v))))
+    }
+
+    pub(crate) fn opt_string(&self, key: &'static str) -> Result<Option<&'a str>> {
+        match self.get(key) {
+            None => Ok(None),
+            Some(v) => v
+                .as_str()
+                .map(Some)
+                .ok_or_else(|| self.err(key, format!("expected a string, found {}", type_name(v)))),
+        }
+    }
+
+    pub(crate) fn number(&self, key: &'static str) -> Result<f64> {
+        number_at(self.require(key)?, &self.path(key))
+    }
+
+    pub(crate) fn opt_number(&self, key: &'static str, default: f64) -> Result<f64> {
+        self.get(key)
+            .map_or(Ok(default), |v| number_at(v, &self.path(key)))
+    }
+
+    pub(crate) fn quantity(&self, key: &'static str, dim: Dimension) -> Result<f64> {
+        quantity_at(self.require(key)?, &self.path(key), dim)
+    }
+
+    pub(crate) fn opt_quantity(&self, key: &'static str, dim: Dimension, default: f64) -> Result<f64> {
+        self.get(key)
+            .map_or(Ok(default), |v| quantity_at(v, &self.path(key), dim))
+    }
+
+    pub(crate) fn vec3(&self, key: &'static str, dim: Dimension) -> Result<DVec3> {
+        vec3_at(self.require(key)?, &self.path(key), dim)
+    }
+
+    pub(crate) fn opt_vec3(&self, key: &'static str, dim: Dimension) -> Result<DVec3> {
+        self.get(key)
+            .map_or(Ok(DVec3::ZERO), |v| vec3_at(v, &self.path(key), dim))
+    }
+
+    pub(crate) fn array(&self, key: &'static str) -> Result<&'a Vec<Value>> {
+        let v = self.require(key)?;
+        v.as_array()
+            .ok_or_else(|| self.err(key, format!("expected an array, found {}", type_name(v))))
+    }
+
+    /// Fail on keys that were never read (typos), listing the ones that are accepted.
+    pub(crate) fn finish(self, accepted: &[&str]) -> Result<()> {
+        let seen = self.seen.borrow();
+        for key in self.map.keys() {
+            if !seen.contains(&key.as_str()) {
+                return Err(self.err(
+                    key,
+                    format!("unknown field (accepted here: {})", accepted.join(", ")),
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+pub(crate) fn number_at(v: &Value, path: &str) -> Result<f64> {
+    match v.as_f64() {
+        Some(x) if x.is_finite() => Ok(x),
+        Some(_) => Err(Error::scenario(path, "number is not finite")),
+        None => Err(Error::scenario(
+            path,
+            format!("expected a number, found {}", type_name(v)),
+        )),
+    }
+}
+
+/// A quantity: a number in SI units, or a string `"<number> <unit>"`.
+fn quantity_at(v: &Value, path: &str, dim: Dimension) -> Result<f64> {
+    match v {
+        Value::Number(_) => number_at(v, path),
+        Value::String(s) => parse_quantity(s, dim).map_err(|m| Error::scenario(path, m)),
+        other => Err(Error::scenario(
+            path,
+            format!(
+                "expected {} (a number in {} or a string like \"10 {}\"), found {}",
+                dim.name(),
+                dim.units()[0].0,
+                dim.units().last().map_or("", |u| u.0),
+                type_name(other)
+            ),
+        )),
+    }
+}
+
+fn vec3_at(v: &Value, path: &str, dim: Dimension) -> Result<DVec3> {
+    let arr = v.as_array().ok_or_else(|| {
+        Error::scenario(
+            path,
+            format!("expected an array of 3 values, found {}", type_name(v)),
+        )
+    })?;
+    if arr.len() != 3 {
+        return Err(Error::scenario(
+            path,
+            format!("expected 3 values, found {}", arr.len()),
+        ));
+    }
+    Ok(DVec3::new(
+        quantity_at(&arr[0], &format!("{path}[0]"), dim)?,
+        quantity_at(&arr[1], &format!("{path}[1]"), dim)?,
+        quantity_at(&arr[2], &format!("{path}[2]"), dim)?,
+    ))
+}
