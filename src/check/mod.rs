@@ -42,7 +42,14 @@ pub const TOOL_ATMOSPHERE_SPREAD: Dispersion = Dispersion {
 /// # Errors
 /// Unknown case or a failed simulation.
 pub fn run_case(id: &str) -> Result<(Simulation, Recorder)> {
-    let scenario = case_scenario(id)?;
+    run_scenario(case_scenario(id)?)
+}
+
+/// [`run_case`] for any scenario.
+///
+/// # Errors
+/// A failed simulation.
+pub fn run_scenario(scenario: Scenario) -> Result<(Simulation, Recorder)> {
     let mut dispersed = scenario.clone();
     dispersed.planet.atmosphere = Atmosphere::Us1976Dispersed(TOOL_ATMOSPHERE_SPREAD);
     let mut sim = Simulation::new(scenario)?;
@@ -155,10 +162,30 @@ pub struct CaseReport {
 /// # Errors
 /// Unknown case, unreadable CSV (naming the file and line), or a failed simulation.
 pub fn verify_case(id: &str, files: &[(String, String)]) -> Result<CaseReport> {
-    let (sim, dispersed) = run_case(id)?;
+    verify_scenario(case_scenario(id)?, files)
+}
+
+/// [`verify_case`] for any scenario with an id and a verification section (for example
+/// a check-case with a deliberately changed model, to show that the test can fail).
+///
+/// # Errors
+/// [`Error::Scenario`] when the scenario has no id or no verification section; otherwise
+/// as [`verify_case`].
+pub fn verify_scenario(scenario: Scenario, files: &[(String, String)]) -> Result<CaseReport> {
+    let id = scenario
+        .id
+        .clone()
+        .ok_or_else(|| Error::scenario("id", "verification needs the case id"))?;
+    if scenario.verification.is_none() {
+        return Err(Error::scenario(
+            "verification",
+            "the scenario has no verification section",
+        ));
+    }
+    let (sim, dispersed) = run_scenario(scenario)?;
     let mut tools = Vec::new();
     for (name, text) in files {
-        if let Some(tool) = tool_from_file_name(id, name) {
+        if let Some(tool) = tool_from_file_name(&id, name) {
             tools.push(ToolData::parse(&tool, name, text)?);
         }
     }

@@ -13,7 +13,7 @@ mod channels;
 mod recorder;
 
 pub use channels::{channel, channel_index, ChannelDef, CHANNELS};
-pub use recorder::Recorder;
+pub use recorder::{Fnv64, Recorder};
 
 use crate::dynamics::{Model, Outputs, RigidBody, N_RIGID};
 use crate::error::{Error, Result};

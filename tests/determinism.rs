@@ -1,0 +1,101 @@
+//! Determinism: the same scenario gives bit-identical results, run after run, after a
+//! reset, and on every platform. The digests in `tests/golden/digests.json` are checked
+//! here natively and by `tests/wasm.rs` inside wasm, so native and wasm agree bit for bit.
+//!
+//! After an intended change of the numbers, regenerate the file with
+//! `UPDATE_GOLDEN=1 cargo test --test determinism` and say why in the commit.
+
+use std::collections::BTreeMap;
+
+use aloft::check;
+use aloft::sim::Simulation;
+
+const GOLDEN: &str = "tests/golden/digests.json";
+
+fn digests() -> BTreeMap<String, String> {
+    check::case_ids()
+        .into_iter()
+        .map(|id| {
+            let (sim, dispersed) = check::run_case(id).unwrap();
+            (
+                id.to_string(),
+                format!("{:016x} {:016x}", sim.recorder().digest(), dispersed.digest()),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn regress_every_case_matches_its_golden_digest() {
+    let now = digests();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(GOLDEN);
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
+    }
+    let golden: BTreeMap<String, String> =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(
+        now, golden,
+        "recorded histories changed; see the module documentation"
+    );
+}
+
+#[test]
+fn reset_replays_bit_identically() {
+    for id in ["02", "09"] {
+        let mut sim = Simulation::from_case(id).unwrap();
+        sim.run().unwrap();
+        let first = sim.recorder().clone();
+        let state = sim.state_vector().to_vec();
+        sim.reset();
+        assert_eq!(sim.time(), 0.0);
+        assert_eq!(sim.recorder().len(), 1);
+        sim.run().unwrap();
+        assert_eq!(sim.recorder(), &first);
+        assert_eq!(sim.state_vector(), &state[..]);
+    }
+}
+
+#[test]
+fn a_clone_is_a_snapshot_that_resumes_bit_identically() {
+    let mut sim = Simulation::from_case("02").unwrap();
+    sim.run_until(12.3).unwrap();
+    let mut copy = sim.clone();
+    sim.run().unwrap();
+    copy.run().unwrap();
+    assert_eq!(sim.recorder().digest(), copy.recorder().digest());
+}
+
+#[test]
+fn stepping_and_running_give_the_same_history() {
+    let mut a = Simulation::from_case("10").unwrap();
+    a.run().unwrap();
+    let mut b = Simulation::from_case("10").unwrap();
+    while b.time() < 30.0 - 1e-9 {
+        b.step().unwrap();
+    }
+    assert_eq!(a.time(), b.time());
+    assert_eq!(a.recorder(), b.recorder());
+}
+
+#[test]
+fn dormand_prince_resumes_bit_identically_across_run_until_calls() {
+    let text = check::case_json("09").unwrap().replace(
+        r#""method": "rk4",
+    "step": "0.01 s""#,
+        r#""method": "dopri5", "rtol": 1e-10, "atol": 1e-10"#,
+    );
+    let mut a = Simulation::from_json(&text).unwrap();
+    a.run().unwrap();
+    let mut b = Simulation::from_json(&text).unwrap();
+    for t in [0.05, 3.333, 3.4, 17.0, 30.0] {
+        b.run_until(t).unwrap();
+        assert_eq!(b.time(), t);
+    }
+    assert_eq!(
+        a.recorder(),
+        b.recorder(),
+        "interrupting the run must not change the outputs"
+    );
+    assert_eq!(a.state_vector(), b.state_vector());
+}

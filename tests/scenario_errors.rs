@@ -1,0 +1,185 @@
+//! Bad input gets an error that names what is wrong and where; nothing panics.
+
+use aloft::scenario::Scenario;
+use aloft::sim::Simulation;
+use aloft::Error;
+
+fn base() -> serde_json::Value {
+    serde_json::from_str(aloft::check::case_json("09").unwrap()).unwrap()
+}
+
+/// Apply `edit` to case 9's JSON and return the error message.
+fn error_of(edit: impl FnOnce(&mut serde_json::Value)) -> String {
+    let mut v = base();
+    edit(&mut v);
+    match Scenario::from_value(&v) {
+        Ok(_) => panic!("the edited scenario was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn missing_fields_are_named() {
+    let e = error_of(|v| {
+        v["initial"].as_object_mut().unwrap().remove("altitude");
+    });
+    assert_eq!(e, "scenario: initial.altitude: required field is missing");
+    let e = error_of(|v| {
+        v.as_object_mut().unwrap().remove("vehicle");
+    });
+    assert_eq!(e, "scenario: vehicle: required field is missing");
+    let e = error_of(|v| {
+        v["vehicle"]["inertia"].as_object_mut().unwrap().remove("izz");
+    });
+    assert_eq!(e, "scenario: vehicle.inertia.izz: required field is missing");
+}
+
+#[test]
+fn wrong_units_and_types_are_named() {
+    let e = error_of(|v| v["initial"]["altitude"] = "30000 fts".into());
+    assert!(
+        e.starts_with("scenario: initial.altitude: unknown unit 'fts' for a length"),
+        "{e}"
+    );
+    let e = error_of(|v| v["initial"]["velocity_ned"][1] = "1000 ft".into());
+    assert!(
+        e.starts_with("scenario: initial.velocity_ned[1]: unknown unit 'ft' for a speed"),
+        "{e}"
+    );
+    let e = error_of(|v| v["vehicle"]["mass"] = true.into());
+    assert!(e.starts_with("scenario: vehicle.mass: expected a mass"), "{e}");
+    let e = error_of(|v| v["initial"]["velocity_ned"] = serde_json::json!([1, 2]));
+    assert_eq!(e, "scenario: initial.velocity_ned: expected 3 values, found 2");
+}
+
+#[test]
+fn typos_are_reported_with_the_accepted_fields() {
+    let e = error_of(|v| {
+        v["initial"]["altitud"] = "1 m".into();
+    });
+    assert!(
+        e.starts_with("scenario: initial.altitud: unknown field (accepted here: latitude"),
+        "{e}"
+    );
+    let e = error_of(|v| v["vehicle"]["aero"]["coefficients"]["cd"] = 0.1.into());
+    assert!(
+        e.contains("vehicle.aero.coefficients.cd: unknown field") && e.contains("CD"),
+        "{e}"
+    );
+}
+
+#[test]
+fn unphysical_values_are_rejected() {
+    let e = error_of(|v| v["vehicle"]["mass"] = "-1 kg".into());
+    assert_eq!(e, "scenario: vehicle.mass: must be positive, got -1");
+    let e = error_of(|v| v["vehicle"]["inertia"]["ixx"] = "100 slug*ft2".into());
+    assert!(
+        e.contains("vehicle.inertia: moments of inertia") && e.contains("triangle inequality"),
+        "{e}"
+    );
+    let e = error_of(|v| v["initial"]["latitude"] = "91 deg".into());
+    assert!(e.starts_with("scenario: initial.latitude: 91"), "{e}");
+    let e = error_of(|v| v["integrator"]["step"] = "0.03 s".into());
+    assert!(
+        e.contains("output_step") && e.contains("not a whole multiple"),
+        "{e}"
+    );
+    let e = error_of(|v| v["duration"] = "0 s".into());
+    assert_eq!(e, "scenario: duration: must be positive, got 0");
+    let e = error_of(|v| v["planet"] = "mars".into());
+    assert!(e.starts_with("scenario: planet: unknown planet 'mars'"), "{e}");
+    let e = error_of(|v| v["integrator"]["method"] = "euler".into());
+    assert!(
+        e.starts_with("scenario: integrator.method: unknown integrator 'euler'"),
+        "{e}"
+    );
+}
+
+#[test]
+fn verification_sections_are_checked() {
+    let e = error_of(|v| v["verification"]["channels"][0] = "altitude_ft".into());
+    assert_eq!(
+        e,
+        "scenario: verification.channels[0]: unknown channel 'altitude_ft'"
+    );
+    let e = error_of(|v| {
+        v["verification"]["exclude"] = serde_json::json!([{"tool": "02", "reason": " "}]);
+    });
+    assert_eq!(
+        e,
+        "scenario: verification.exclude[0].reason: an exclusion needs its reason written"
+    );
+}
+
+#[test]
+fn json_syntax_errors_give_line_and_column() {
+    let e = Scenario::from_json("{\n  \"name\": \"x\",\n  oops\n}")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("scenario: (json): line 3 column 3"), "{e}");
+    let e = Scenario::from_json("[1, 2]").unwrap_err().to_string();
+    assert_eq!(e, "scenario: (top level): expected an object, found an array");
+}
+
+#[test]
+fn unknown_case_lists_the_defined_ones() {
+    let e = Simulation::from_case("99").unwrap_err();
+    assert_eq!(
+        e,
+        Error::UnknownCase {
+            id: "99".into(),
+            known: "01, 02, 03, 04, 05, 06, 07, 08, 09, 10".into()
+        }
+    );
+    assert_eq!(
+        e.to_string(),
+        "unknown check-case '99' (defined: 01, 02, 03, 04, 05, 06, 07, 08, 09, 10)"
+    );
+}
+
+#[test]
+fn a_diverging_simulation_is_refused_and_left_unchanged() {
+    // A 1 g vehicle with an absurd drag coefficient overflows within one RK4 step: the step
+    // that would produce non-finite values is refused and the state stays as it was.
+    let mut v = base();
+    v["vehicle"]["mass"] = "0.001 kg".into();
+    v["vehicle"]["aero"]["coefficients"]["CD"] = 1e200.into();
+    v["integrator"]["step"] = "10 s".into();
+    v["output_step"] = "10 s".into();
+    let mut sim = Simulation::new(Scenario::from_value(&v).unwrap()).unwrap();
+    let mut last = sim.clone();
+    let mut failed = None;
+    for _ in 0..50 {
+        match sim.step() {
+            Ok(()) => last = sim.clone(),
+            Err(e) => {
+                failed = Some(e);
+                break;
+            }
+        }
+    }
+    let e = failed.expect("the run should diverge");
+    assert!(e.to_string().contains("non-finite"), "{e}");
+    assert_eq!(sim.time(), last.time());
+    assert_eq!(sim.state_vector(), last.state_vector());
+    assert_eq!(sim.recorder(), last.recorder());
+}
+
+#[test]
+fn a_failing_adaptive_step_is_refused_and_left_unchanged() {
+    let mut v = base();
+    v["vehicle"]["mass"] = "0.001 kg".into();
+    v["vehicle"]["aero"]["coefficients"]["CD"] = 1e200.into();
+    v["integrator"] = serde_json::json!({"method": "dopri5", "rtol": 1e-9, "atol": 1e-9});
+    let mut sim = Simulation::new(Scenario::from_value(&v).unwrap()).unwrap();
+    let before = sim.clone();
+    let e = sim.run_until(1.0).unwrap_err();
+    assert!(
+        e.to_string().starts_with("simulation: Dormand–Prince at t = "),
+        "{e}"
+    );
+    assert_eq!(sim.time(), before.time());
+    assert_eq!(sim.state_vector(), before.state_vector());
+    assert_eq!(sim.recorder(), before.recorder());
+    assert!(sim.run_until(f64::NAN).is_err());
+}
