@@ -203,3 +203,104 @@ pub fn compare_channel(
         pass: distance <= diameter + floor,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scenario::Scenario;
+    use crate::sim::Simulation;
+
+    /// A recorder holding case 1's time grid, and tools built from its own altitude.
+    fn fixture() -> (Recorder, VerificationSpec) {
+        let mut sim =
+            Simulation::new(Scenario::from_json(crate::check::case_json("01").unwrap()).unwrap()).unwrap();
+        sim.run_until(1.0).unwrap();
+        (
+            sim.recorder().clone(),
+            sim.scenario().verification.clone().unwrap(),
+        )
+    }
+
+    fn tool(name: &str, rec: &Recorder, channel: &str, f: impl Fn(f64, f64) -> f64) -> ToolData {
+        let t = rec.time().to_vec();
+        let v = rec
+            .channel(channel)
+            .unwrap()
+            .iter()
+            .zip(&t)
+            .map(|(y, t)| f(*t, *y))
+            .collect();
+        ToolData {
+            tool: name.into(),
+            time: t,
+            columns: vec![(channel.into(), v)],
+        }
+    }
+
+    #[test]
+    fn family_figures_on_a_known_spread() {
+        let (rec, spec) = fixture();
+        let c = "altitudeMsl_ft";
+        // Tools at +1, -2 and +4 ft from us at every instant.
+        let tools = [
+            tool("01", &rec, c, |_, y| y + 1.0),
+            tool("02", &rec, c, |_, y| y - 2.0),
+            tool("03", &rec, c, |_, y| y + 4.0),
+        ];
+        let refs: Vec<&ToolData> = tools.iter().collect();
+        let r = compare_channel(&rec, &rec, c, &refs, &spec).unwrap();
+        assert!((r.distance - 4.0).abs() < 1e-9);
+        assert!((r.diameter - 6.0).abs() < 1e-9);
+        assert!((r.max_err - 1.0).abs() < 1e-9, "median is +1");
+        assert!(
+            (r.envelope - 3.0).abs() < 1e-9,
+            "farthest tool from the median is 3 away"
+        );
+        assert!((r.ratio.unwrap() - 1.0 / 3.0).abs() < 1e-9);
+        assert!((r.rmse["02"] - 2.0).abs() < 1e-9);
+        assert!((r.rmse_avg - 7.0 / 3.0).abs() < 1e-9);
+        assert!(r.pass);
+        // Outside the family: both tools agree, and we are 3 ft away.
+        let tools = [
+            tool("01", &rec, c, |_, y| y + 3.0),
+            tool("02", &rec, c, |_, y| y + 3.0),
+        ];
+        let refs: Vec<&ToolData> = tools.iter().collect();
+        let r = compare_channel(&rec, &rec, c, &refs, &spec).unwrap();
+        assert_eq!(r.diameter, 0.0);
+        assert!(!r.pass);
+    }
+
+    #[test]
+    fn angles_are_compared_across_the_wrap() {
+        let (rec, spec) = fixture();
+        let c = "longitude_deg";
+        let tools = [
+            tool("01", &rec, c, |_, _| 179.9),
+            tool("02", &rec, c, |_, _| -179.9),
+        ];
+        let refs: Vec<&ToolData> = tools.iter().collect();
+        let r = compare_channel(&rec, &rec, c, &refs, &spec).unwrap();
+        assert!((r.diameter - 0.2).abs() < 1e-9, "{}", r.diameter);
+        assert!((r.envelope - 0.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn excluded_tools_do_not_count() {
+        let (rec, mut spec) = fixture();
+        let c = "altitudeMsl_ft";
+        spec.exclude = vec![crate::scenario::Exclusion {
+            tool: "02".into(),
+            channels: vec![c.into()],
+            reason: "test".into(),
+        }];
+        let tools = [
+            tool("01", &rec, c, |_, y| y + 1.0),
+            tool("02", &rec, c, |_, y| y + 100.0),
+        ];
+        let refs: Vec<&ToolData> = tools.iter().collect();
+        let r = compare_channel(&rec, &rec, c, &refs, &spec).unwrap();
+        assert_eq!(r.tools, vec!["01".to_string()]);
+        assert!((r.distance - 1.0).abs() < 1e-9);
+    }
+}
