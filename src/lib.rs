@@ -36,6 +36,7 @@ pub mod error;
 pub mod gravity;
 pub mod integrate;
 pub mod math;
+pub mod plot;
 pub mod scenario;
 pub mod sim;
 pub mod units;

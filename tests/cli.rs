@@ -6,7 +6,7 @@ use std::process::{Command, Output};
 fn aloft(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_aloft"))
         .args(args)
-        .env_remove("ALOFT_NESC_DATA")
+        .env("ALOFT_NESC_DATA", nasa())
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .output()
         .expect("the aloft binary runs")
@@ -18,6 +18,12 @@ fn stdout(o: &Output) -> String {
 
 fn stderr(o: &Output) -> String {
     String::from_utf8(o.stderr.clone()).unwrap()
+}
+
+/// The NASA data folder the other tests use.
+fn nasa() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join(std::env::var("ALOFT_NESC_DATA").unwrap_or_else(|_| "../shared/nesc".to_string()))
 }
 
 /// A fresh temporary folder under the target directory.

@@ -280,3 +280,25 @@ fn regress_verification_report_matches_its_golden_digest() {
         "the verification figures changed"
     );
 }
+
+#[test]
+fn nesc_the_web_pages_compact_data_verifies_to_the_same_figures() {
+    // `aloft web-data` keeps only the columns and rows verification reads: the report from
+    // the compact files must equal the one from NASA's files exactly.
+    for id in WITH_DATA {
+        let full = files(id);
+        let (sim, _) = check::run_case(id).unwrap();
+        let spec = sim.scenario().verification.clone().unwrap();
+        let compact: Vec<(String, String)> = full
+            .iter()
+            .map(|(name, text)| {
+                let c = check::compact_csv(name, text, &spec.channels, sim.recorder().time()).unwrap();
+                assert!(c.len() <= text.len());
+                (name.clone(), c)
+            })
+            .collect();
+        let a = check::verify_case(id, &full).unwrap();
+        let b = check::verify_case(id, &compact).unwrap();
+        assert_eq!(a, b, "case {id}");
+    }
+}

@@ -19,7 +19,7 @@
 
 use std::collections::BTreeMap;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::reference::ToolData;
 use crate::math::wrap_deg;
@@ -27,7 +27,7 @@ use crate::scenario::VerificationSpec;
 use crate::sim::{channel, Recorder};
 
 /// Figures for one channel of one case.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ChannelReport {
     /// S-119 channel name.
     pub name: String,

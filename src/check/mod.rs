@@ -10,10 +10,10 @@ mod reference;
 mod report;
 
 pub use compare::{compare_channel, is_excluded, ChannelReport};
-pub use reference::{tool_from_file_name, ToolData};
+pub use reference::{compact_csv, tool_from_file_name, ToolData};
 pub use report::{format_case_table, format_summary, Report};
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::atmosphere::{Atmosphere, Dispersion};
 use crate::error::{Error, Result};
@@ -110,7 +110,7 @@ pub fn case_scenario(id: &str) -> Result<Scenario> {
 }
 
 /// Outcome of one case.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Status {
     /// Every compared channel passes the family test.
@@ -122,7 +122,7 @@ pub enum Status {
 }
 
 /// A tool left out of a case or of some of its channels.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ExclusionNote {
     /// Tool number.
     pub tool: String,
@@ -133,7 +133,7 @@ pub struct ExclusionNote {
 }
 
 /// Verification of one case.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CaseReport {
     /// NASA id.
     pub id: String,

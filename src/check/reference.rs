@@ -142,6 +142,73 @@ pub fn tool_from_file_name(case_id: &str, file_name: &str) -> Option<String> {
     (!tool.is_empty() && tool.chars().all(|c| c.is_ascii_digit())).then(|| tool.to_string())
 }
 
+/// A NASA CSV reduced to what verification on `grid` reads from it: the `time` column and
+/// `columns` (those the file has), and only the rows that bracket a grid time (every row of
+/// a 10 Hz file; a fifth of sim05's 100 Hz rows). Fields are copied as written, so the
+/// reduced file verifies to bit-identical figures. Used for the web page's data.
+///
+/// # Errors
+/// [`Error::Data`] as [`ToolData::parse`] for a file it cannot read.
+pub fn compact_csv(source: &str, text: &str, columns: &[String], grid: &[f64]) -> Result<String> {
+    let err = |line: usize, message: String| Error::Data {
+        file: source.to_string(),
+        line,
+        message,
+    };
+    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+    let header = lines.next().ok_or_else(|| err(0, "the file is empty".into()))?;
+    let names: Vec<&str> = header.split(',').map(str::trim).collect();
+    let time_col = names
+        .iter()
+        .position(|n| *n == "time")
+        .ok_or_else(|| err(1, "the header has no 'time' column".into()))?;
+    let mut keep_cols = vec![time_col];
+    for c in columns {
+        if let Some(i) = names.iter().position(|n| n == c) {
+            if !keep_cols.contains(&i) {
+                keep_cols.push(i);
+            }
+        }
+    }
+    let rows: Vec<&str> = lines.collect();
+    let mut times = Vec::with_capacity(rows.len());
+    for (k, row) in rows.iter().enumerate() {
+        let field = row.split(',').nth(time_col).unwrap_or("").trim();
+        times.push(
+            field
+                .parse::<f64>()
+                .map_err(|_| err(k + 2, format!("time '{field}' is not a number")))?,
+        );
+    }
+    let mut keep = vec![false; rows.len()];
+    for &t in grid {
+        let i = times.partition_point(|&x| x <= t);
+        for j in [i.saturating_sub(1), i] {
+            if j < rows.len() {
+                keep[j] = true;
+            }
+        }
+    }
+    let mut out = String::new();
+    let pick = |line: &str| -> String {
+        let fields: Vec<&str> = line.split(',').collect();
+        keep_cols
+            .iter()
+            .map(|&i| fields.get(i).copied().unwrap_or("").trim())
+            .collect::<Vec<_>>()
+            .join(",")
+    };
+    out.push_str(&pick(header));
+    out.push('\n');
+    for (row, k) in rows.iter().zip(keep) {
+        if k {
+            out.push_str(&pick(row));
+            out.push('\n');
+        }
+    }
+    Ok(out)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -51,6 +51,8 @@ pub struct Simulation {
     recorder: Recorder,
     /// Index of the next output time `k · output_step` to record.
     next_output: u64,
+    /// The state at the start of the current call, to undo a call that fails.
+    saved_x: Vec<f64>,
 }
 
 impl Simulation {
@@ -90,7 +92,9 @@ impl Simulation {
             stepper,
             recorder: Recorder::with_capacity(capacity),
             next_output: 0,
+            saved_x: Vec::new(),
         };
+        sim.saved_x = sim.x.clone();
         sim.record_current();
         Ok(sim)
     }
@@ -192,15 +196,41 @@ impl Simulation {
         }
     }
 
-    /// Advance by `n` steps.
+    /// Advance by `n` steps, all or nothing.
     ///
     /// # Errors
-    /// As [`Simulation::step`]; the steps before the failing one are kept.
+    /// As [`Simulation::step`]; a failure undoes the whole call, so the simulation is
+    /// exactly as it was before it.
     pub fn step_n(&mut self, n: u64) -> Result<()> {
-        for _ in 0..n {
-            self.step()?;
+        self.atomically(|sim| {
+            for i in 0..n {
+                sim.step().map_err(|e| match e {
+                    Error::Simulation(m) if n > 1 => Error::Simulation(format!("step {} of {n}: {m}", i + 1)),
+                    other => other,
+                })?;
+            }
+            Ok(())
+        })
+    }
+
+    /// Run `f`; if it fails, put the simulation back exactly as it was before.
+    fn atomically(&mut self, f: impl FnOnce(&mut Self) -> Result<()>) -> Result<()> {
+        let (t, steps, recorded, next_output) = (self.t, self.steps, self.recorder.len(), self.next_output);
+        self.saved_x.copy_from_slice(&self.x);
+        let result = f(self);
+        if result.is_err() {
+            self.x.copy_from_slice(&self.saved_x);
+            self.t = t;
+            self.steps = steps;
+            self.recorder.truncate(recorded);
+            self.next_output = next_output;
+            if let Stepper::Dopri { dp, t_int, x_int, .. } = &mut self.stepper {
+                dp.reset();
+                *t_int = t;
+                x_int.copy_from_slice(&self.x);
+            }
         }
-        Ok(())
+        result
     }
 
     /// Advance to time `t_end` (s). With RK4 the simulation stops on the first step time at

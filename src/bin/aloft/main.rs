@@ -4,6 +4,7 @@
 //! aloft verify [--data DIR] [--case ID]... [--json]
 //! aloft run SCENARIO.json [--csv OUT]
 //! aloft cases
+//! aloft web-data [--data DIR] --out DIR
 //! ```
 //!
 //! Exit status: 0 when every case that has data passes, 1 when any fails, 2 on bad usage
@@ -27,13 +28,17 @@ usage:
       Run a scenario file to its duration and write its time history as CSV (to OUT, or
       to standard output).
   aloft cases
-      List the defined check-cases.";
+      List the defined check-cases.
+  aloft web-data [--data DIR] --out DIR
+      Write the compact copy of NASA's data the web page plots and verifies against
+      (only the columns and rows verification reads; bit-identical figures).";
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
     let result = match args.first().map(String::as_str) {
         Some("verify") => verify(&args[1..]),
         Some("run") => run(&args[1..]),
+        Some("web-data") => web_data(&args[1..]),
         Some("cases") if args.len() == 1 => {
             for id in check::case_ids() {
                 let s = check::case_scenario(id).map(|s| s.name).unwrap_or_default();
@@ -148,5 +153,58 @@ fn run(args: &[String]) -> Result<ExitCode, String> {
         }
         None => print!("{out}"),
     }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn web_data(args: &[String]) -> Result<ExitCode, String> {
+    let mut data_arg = None;
+    let mut out = None;
+    let mut i = 0;
+    while i < args.len() {
+        match args[i].as_str() {
+            "--data" => data_arg = Some(value(args, &mut i, "--data")?),
+            "--out" => out = Some(value(args, &mut i, "--out")?),
+            other => return Err(format!("web-data: unknown argument '{other}'")),
+        }
+        i += 1;
+    }
+    let out = std::path::PathBuf::from(out.ok_or("web-data: --out DIR is required")?);
+    let dir = data::data_dir(data_arg);
+    data::check_data_dir(&dir)?;
+    let mut index = serde_json::Map::new();
+    let mut total = 0usize;
+    for id in check::case_ids() {
+        let scenario = check::case_scenario(id).map_err(|e| e.to_string())?;
+        let spec = scenario
+            .verification
+            .clone()
+            .ok_or_else(|| format!("case {id} has no verification section"))?;
+        let files = data::case_files(&dir, id, &spec.folder)?;
+        let case_dir = out.join(id);
+        std::fs::create_dir_all(&case_dir).map_err(|e| format!("{}: {e}", case_dir.display()))?;
+        let mut sim = Simulation::new(scenario.clone()).map_err(|e| e.to_string())?;
+        sim.run().map_err(|e| e.to_string())?;
+        let grid = sim.recorder().time();
+        let mut names = Vec::new();
+        for (name, text) in &files {
+            let compact = check::compact_csv(name, text, &spec.channels, grid).map_err(|e| e.to_string())?;
+            let path = case_dir.join(name);
+            total += compact.len();
+            std::fs::write(&path, compact).map_err(|e| format!("{}: {e}", path.display()))?;
+            names.push(serde_json::Value::String(name.clone()));
+        }
+        index.insert(
+            id.to_string(),
+            serde_json::json!({ "name": scenario.name, "folder": spec.folder, "files": names }),
+        );
+    }
+    let path = out.join("index.json");
+    let text = serde_json::to_string_pretty(&serde_json::json!({ "cases": index })).expect("serialisable");
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    eprintln!(
+        "aloft: wrote the web page's NASA data to {} ({:.1} MB)",
+        out.display(),
+        total as f64 / 1e6
+    );
     Ok(ExitCode::SUCCESS)
 }

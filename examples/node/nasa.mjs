@@ -1,0 +1,35 @@
+// Reading NASA's check-case files from Node (used by verify.mjs and the JS tests).
+import { existsSync, readdirSync, readFileSync } from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+import { caseFolder, toolFromFileName } from "../../pkg/aloft.js";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
+
+/**
+ * The NASA data folder: `explicit`, else $ALOFT_NESC_DATA, else ../shared/nesc (relative to
+ * the project root). Throws, saying where it looked, when it holds no Atmospheric_checkcases/.
+ */
+export function dataDir(explicit) {
+  const dir = path.resolve(root, explicit ?? process.env.ALOFT_NESC_DATA ?? "../shared/nesc");
+  const cases = path.join(dir, "Atmospheric_checkcases");
+  if (!existsSync(cases)) {
+    throw new Error(
+      `no NASA check-case data at ${dir} (looked for ${cases}). Point at the folder that holds ` +
+        "Atmospheric_checkcases/ with --data DIR or the ALOFT_NESC_DATA environment variable.",
+    );
+  }
+  return dir;
+}
+
+/** `{ fileName: text }` of case `id`'s NASA files under `dir` (empty when there are none). */
+export function caseFiles(dir, id) {
+  const folder = path.join(dir, "Atmospheric_checkcases", caseFolder(id));
+  if (!existsSync(folder)) return {};
+  const files = {};
+  for (const name of readdirSync(folder).sort()) {
+    if (toolFromFileName(id, name) !== undefined) files[name] = readFileSync(path.join(folder, name), "utf8");
+  }
+  return files;
+}

@@ -1,0 +1,38 @@
+// Verify every defined NESC check-case in WebAssembly, under Node, and print the same table
+// as the native `aloft verify`.
+//   node examples/node/verify.mjs [--data DIR]      (default: $ALOFT_NESC_DATA, else ../shared/nesc)
+// Exit status as the CLI's: 0 when every case with data passes, 1 when one fails, 2 on bad
+// input. Uses the package built into pkg/ (npm run build); from an installed package,
+// import from "aloft" instead.
+import { caseIds, formatReport, verifyCase } from "../../pkg/aloft.js";
+import { caseFiles, dataDir } from "./nasa.mjs";
+
+const args = process.argv.slice(2);
+const usage = () => {
+  console.error("usage: node examples/node/verify.mjs [--data DIR]");
+  process.exit(2);
+};
+let explicit;
+for (let i = 0; i < args.length; i++) {
+  if (args[i] === "--data" && args[i + 1] !== undefined) explicit = args[++i];
+  else usage();
+}
+let dir;
+try {
+  dir = dataDir(explicit);
+} catch (e) {
+  console.error(`verify.mjs: ${e.message}`);
+  process.exit(2);
+}
+
+const start = performance.now();
+let cases;
+try {
+  cases = caseIds().map((id) => verifyCase(id, caseFiles(dir, id)));
+} catch (e) {
+  console.error(`verify.mjs: ${e.message}`);
+  process.exit(2);
+}
+const report = { cases };
+process.stdout.write(formatReport(report, (performance.now() - start) / 1000));
+process.exit(cases.some((c) => c.status === "fail") ? 1 : 0);

@@ -1,0 +1,88 @@
+//! Conversions between JS values and the core's serde types.
+
+use serde::Serialize;
+use serde_json::{Map, Number, Value};
+use wasm_bindgen::{JsCast, JsError, JsValue};
+
+use crate::error::Error;
+
+/// A JS value (a scenario object, say) as JSON, refusing what JSON cannot hold with an
+/// error that names the field: `initial.altitude: number is not finite (NaN)`.
+pub fn to_json(v: &JsValue, path: &str) -> Result<Value, Error> {
+    let here = || {
+        if path.is_empty() {
+            "(top level)".to_string()
+        } else {
+            path.to_string()
+        }
+    };
+    if v.is_null() || v.is_undefined() {
+        return Ok(Value::Null);
+    }
+    if let Some(b) = v.as_bool() {
+        return Ok(Value::Bool(b));
+    }
+    if let Some(x) = v.as_f64() {
+        return Number::from_f64(x)
+            .map(Value::Number)
+            .ok_or_else(|| Error::scenario(here(), format!("number is not finite ({x})")));
+    }
+    if let Some(s) = v.as_string() {
+        return Ok(Value::String(s));
+    }
+    if js_sys::Array::is_array(v) {
+        let arr: &js_sys::Array = v.unchecked_ref();
+        return arr
+            .iter()
+            .enumerate()
+            .map(|(i, item)| to_json(&item, &format!("{path}[{i}]")))
+            .collect::<Result<Vec<_>, _>>()
+            .map(Value::Array);
+    }
+    if v.is_object() && !v.is_function() {
+        let mut map = Map::new();
+        for entry in js_sys::Object::entries(v.unchecked_ref()).iter() {
+            let pair: js_sys::Array = entry.unchecked_into();
+            let key = pair.get(0).as_string().unwrap_or_default();
+            let child = if path.is_empty() {
+                key.clone()
+            } else {
+                format!("{path}.{key}")
+            };
+            map.insert(key, to_json(&pair.get(1), &child)?);
+        }
+        return Ok(Value::Object(map));
+    }
+    Err(Error::scenario(
+        here(),
+        "unsupported value (expected JSON-like data)",
+    ))
+}
+
+/// A serde value as a plain JS object (maps become objects, not `Map`s).
+pub fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(|e| JsError::new(&format!("internal: cannot convert to JS: {e}")))
+}
+
+/// `{ "file name": "CSV text", ... }` as (name, text) pairs, sorted by name.
+pub fn files(v: &JsValue) -> Result<Vec<(String, String)>, JsError> {
+    if v.is_null() || v.is_undefined() {
+        return Ok(Vec::new());
+    }
+    if !v.is_object() || js_sys::Array::is_array(v) {
+        return Err(JsError::new("files: expected an object of { fileName: csvText }"));
+    }
+    let mut out = Vec::new();
+    for entry in js_sys::Object::entries(v.unchecked_ref()).iter() {
+        let pair: js_sys::Array = entry.unchecked_into();
+        let name = pair.get(0).as_string().unwrap_or_default();
+        let text = pair
+            .get(1)
+            .as_string()
+            .ok_or_else(|| JsError::new(&format!("files['{name}']: expected the file's text as a string")))?;
+        out.push((name, text));
+    }
+    out.sort();
+    Ok(out)
+}

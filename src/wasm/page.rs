@@ -1,0 +1,127 @@
+//! What the web page needs: a check-case run and verified in the browser, drawn with
+//! plotters on canvases.
+
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use wasm_bindgen::prelude::*;
+use web_sys::HtmlCanvasElement;
+
+use super::convert::{files, to_js};
+use super::{js_error, now_ms};
+use crate::check::{self, CaseReport, ToolData};
+use crate::plot::{channel_figure, draw_channel, draw_track, ground_track, Style};
+use crate::sim::{Recorder, Simulation};
+
+/// A check-case run in wasm, verified against the NASA files given (if any), ready to draw.
+#[wasm_bindgen]
+pub struct CaseView {
+    sim: Simulation,
+    tools: Vec<ToolData>,
+    report: CaseReport,
+    run_ms: f64,
+    verify_ms: f64,
+}
+
+#[wasm_bindgen]
+impl CaseView {
+    /// Run case `id` and verify it against `files` (`{ fileName: csvText }`; may be empty).
+    #[wasm_bindgen(constructor)]
+    pub fn new(
+        id: &str,
+        #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
+    ) -> Result<CaseView, JsError> {
+        let files = files(&tool_files)?;
+        let scenario = check::case_scenario(id).map_err(js_error)?;
+        let mut dispersed_scenario = scenario.clone();
+        dispersed_scenario.planet.atmosphere =
+            crate::atmosphere::Atmosphere::Us1976Dispersed(check::TOOL_ATMOSPHERE_SPREAD);
+        let t0 = now_ms();
+        let mut sim = Simulation::new(scenario).map_err(js_error)?;
+        sim.run().map_err(js_error)?;
+        let run_ms = now_ms() - t0;
+        let t1 = now_ms();
+        let mut dispersed = Simulation::new(dispersed_scenario).map_err(js_error)?;
+        dispersed.run().map_err(js_error)?;
+        let mut tools = Vec::new();
+        for (name, text) in &files {
+            if let Some(tool) = check::tool_from_file_name(id, name) {
+                tools.push(ToolData::parse(&tool, name, text).map_err(js_error)?);
+            }
+        }
+        tools.sort_by(|a, b| a.tool.cmp(&b.tool));
+        let report = check::compare_case(&sim, dispersed.recorder(), &tools);
+        let verify_ms = now_ms() - t1;
+        Ok(Self {
+            sim,
+            tools,
+            report,
+            run_ms,
+            verify_ms,
+        })
+    }
+
+    /// The verification report (status `no-data` without files).
+    #[wasm_bindgen(unchecked_return_type = "CaseReport")]
+    pub fn report(&self) -> Result<JsValue, JsError> {
+        to_js(&self.report)
+    }
+
+    /// Wall-clock time of the simulation run, ms.
+    #[wasm_bindgen(getter, js_name = runMs)]
+    pub fn run_ms(&self) -> f64 {
+        self.run_ms
+    }
+
+    /// Wall-clock time of the verification (its second run and the comparison), ms.
+    #[wasm_bindgen(getter, js_name = verifyMs)]
+    pub fn verify_ms(&self) -> f64 {
+        self.verify_ms
+    }
+
+    /// Simulated duration, s.
+    #[wasm_bindgen(getter)]
+    pub fn duration(&self) -> f64 {
+        self.sim.time()
+    }
+
+    /// Whether NASA data was given for this case.
+    #[wasm_bindgen(getter, js_name = hasData)]
+    pub fn has_data(&self) -> bool {
+        !self.tools.is_empty()
+    }
+
+    /// Draw one channel (value and error against the NASA median) on `canvas`, whose
+    /// `width`/`height` are in device pixels; `scale` is device pixels per CSS pixel.
+    #[wasm_bindgen(js_name = drawChannel)]
+    pub fn draw_channel(&self, canvas: HtmlCanvasElement, channel: &str, scale: f64) -> Result<(), JsError> {
+        let fig = channel_figure(
+            self.recorder(),
+            &self.tools,
+            channel,
+            self.sim.scenario().verification.as_ref(),
+        )
+        .ok_or_else(|| JsError::new(&format!("unknown channel '{channel}'")))?;
+        let area = backend(canvas)?.into_drawing_area();
+        draw_channel(&area, &fig, &Style { scale }).map_err(|e| JsError::new(&e))?;
+        area.present().map_err(|e| JsError::new(&format!("{e:?}")))
+    }
+
+    /// Draw the ground track (longitude against latitude) on `canvas`.
+    #[wasm_bindgen(js_name = drawTrack)]
+    pub fn draw_track(&self, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
+        let fig = ground_track(self.recorder(), &self.tools).ok_or_else(|| JsError::new("no track"))?;
+        let area = backend(canvas)?.into_drawing_area();
+        draw_track(&area, &fig, &Style { scale }).map_err(|e| JsError::new(&e))?;
+        area.present().map_err(|e| JsError::new(&format!("{e:?}")))
+    }
+}
+
+impl CaseView {
+    fn recorder(&self) -> &Recorder {
+        self.sim.recorder()
+    }
+}
+
+fn backend(canvas: HtmlCanvasElement) -> Result<CanvasBackend, JsError> {
+    CanvasBackend::with_canvas_object(canvas).ok_or_else(|| JsError::new("the canvas has no 2D context"))
+}

@@ -1,0 +1,73 @@
+//! Check-case definitions and verification for JavaScript: the same code, and so the same
+//! figures, as `aloft verify`.
+
+use wasm_bindgen::prelude::*;
+
+use super::convert::{files, to_js, to_json};
+use super::js_error;
+use crate::check::{self, Report};
+
+/// Ids of every defined check-case, in order.
+#[wasm_bindgen(js_name = caseIds)]
+pub fn case_ids() -> Vec<String> {
+    check::case_ids().into_iter().map(String::from).collect()
+}
+
+/// The definition of a check-case, as a scenario object (the file in check_cases/).
+#[wasm_bindgen(js_name = caseScenario, unchecked_return_type = "Scenario")]
+pub fn case_scenario(id: &str) -> Result<JsValue, JsError> {
+    let text = check::case_json(id).map_err(js_error)?;
+    let v: serde_json::Value = serde_json::from_str(text).map_err(js_error)?;
+    to_js(&v)
+}
+
+/// NASA's folder name of a check-case under `Atmospheric_checkcases/`.
+#[wasm_bindgen(js_name = caseFolder)]
+pub fn case_folder(id: &str) -> Result<String, JsError> {
+    let s = check::case_scenario(id).map_err(js_error)?;
+    s.verification
+        .map(|v| v.folder)
+        .ok_or_else(|| JsError::new(&format!("case {id} has no verification section")))
+}
+
+/// Whether `fileName` is one of case `id`'s NASA files (`Atmos_<id>_sim_<nn>.csv`); returns
+/// the tool number, or `undefined`.
+#[wasm_bindgen(js_name = toolFromFileName)]
+pub fn tool_from_file_name(id: &str, file_name: &str) -> Option<String> {
+    check::tool_from_file_name(id, file_name)
+}
+
+/// Run check-case `id` and compare it with NASA's files, passed as text. Without files
+/// the case still runs and reports `no-data`. Throws on an unknown case or an unreadable
+/// file, naming the file and line.
+#[wasm_bindgen(js_name = verifyCase, unchecked_return_type = "CaseReport")]
+pub fn verify_case(
+    id: &str,
+    #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
+) -> Result<JsValue, JsError> {
+    let files = files(&tool_files)?;
+    let report = check::verify_case(id, &files).map_err(js_error)?;
+    to_js(&report)
+}
+
+/// The readable table `aloft verify` prints for a report, with its summary line (and the
+/// run time when `seconds` is given).
+#[wasm_bindgen(js_name = formatReport)]
+pub fn format_report(
+    #[wasm_bindgen(unchecked_param_type = "Report")] report: JsValue,
+    seconds: Option<f64>,
+) -> Result<String, JsError> {
+    let value = to_json(&report, "report").map_err(js_error)?;
+    let report: Report = serde_json::from_value(value).map_err(|e| JsError::new(&format!("report: {e}")))?;
+    Ok(report.to_text(seconds))
+}
+
+/// The report as the exact JSON text `aloft verify --json` prints.
+#[wasm_bindgen(js_name = reportJson)]
+pub fn report_json(
+    #[wasm_bindgen(unchecked_param_type = "Report")] report: JsValue,
+) -> Result<String, JsError> {
+    let value = to_json(&report, "report").map_err(js_error)?;
+    let report: Report = serde_json::from_value(value).map_err(|e| JsError::new(&format!("report: {e}")))?;
+    Ok(report.to_json())
+}

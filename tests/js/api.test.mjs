@@ -1,0 +1,179 @@
+// The JS API in Node, against the npm package wasm-pack builds into pkg/ (npm run build).
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { readFileSync } from "node:fs";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+import {
+  Simulation, caseIds, caseScenario, caseFolder, verifyCase, formatReport, reportJson, toolFromFileName,
+} from "../../pkg/aloft.js";
+import { caseFiles, dataDir } from "../../examples/node/nasa.mjs";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
+
+test("fromCase, step, step(n), runUntil and time", () => {
+  const sim = Simulation.fromCase("09");
+  assert.equal(sim.time, 0);
+  assert.equal(sim.stepSize, 0.01);
+  assert.equal(sim.duration, 30);
+  assert.equal(sim.name, "Eastward cannonball");
+  sim.step();
+  assert.equal(sim.time, 0.01);
+  sim.step(9);
+  assert.equal(sim.time, 0.1);
+  assert.equal(sim.sampleCount, 2, "t = 0 and t = 0.1 s are recorded");
+  sim.runUntil(12.5);
+  assert.equal(sim.time, 12.5);
+  sim.run();
+  assert.equal(sim.time, 30);
+  assert.equal(sim.sampleCount, 301);
+  sim.reset();
+  assert.equal(sim.time, 0);
+  assert.equal(sim.sampleCount, 1);
+  sim.free();
+});
+
+test("state() has named SI fields and every channel in S-119 units", () => {
+  const sim = Simulation.fromCase("09");
+  sim.runUntil(10);
+  const s = sim.state();
+  assert.equal(s.time_s, 10);
+  for (const key of ["latitude_deg", "longitude_deg", "altitude_m", "mach", "airspeed_m_s", "gravity_m_s2"]) {
+    assert.ok(Number.isFinite(s[key]), key);
+  }
+  assert.deepEqual(Object.keys(s.euler_deg), ["yaw", "pitch", "roll"]);
+  assert.equal(s.velocity_ned_m_s.length, 3);
+  assert.equal(s.quaternion_eci_from_body.length, 4);
+  assert.ok(Math.abs(Math.hypot(...s.quaternion_eci_from_body) - 1) < 1e-15);
+  assert.deepEqual(Object.keys(s.channels).sort(), sim.channelNames().slice().sort());
+  // The SI field and the S-119 channel are the same quantity, converted exactly.
+  assert.equal(s.channels.altitudeMsl_ft, s.altitude_m / 0.3048);
+  assert.equal(s.channels.altitudeMsl_ft, sim.channel("altitudeMsl_ft").at(-1));
+  assert.ok(s.air.density_kg_m3 > 0 && s.air.density_kg_m3 < 1.225);
+  sim.free();
+});
+
+test("channel() returns a Float64Array copy; toCsv() writes NASA's header", () => {
+  const sim = Simulation.fromCase("01");
+  sim.runUntil(1);
+  const names = sim.channelNames();
+  assert.equal(names[0], "time");
+  assert.equal(names.length, 37);
+  const h = sim.channel("altitudeMsl_ft");
+  assert.ok(h instanceof Float64Array);
+  assert.equal(h.length, 11);
+  assert.equal(h[0], 30000);
+  h[0] = -1;
+  assert.equal(sim.channel("altitudeMsl_ft")[0], 30000, "the array is a copy, not a view into wasm memory");
+  const csv = sim.toCsv().split("\n");
+  assert.equal(csv[0], names.join(","));
+  assert.equal(csv.length, 13, "header, 11 rows, trailing newline");
+  assert.throws(() => sim.channel("altitude"), { name: "Error", message: "unknown channel 'altitude' (see channelNames())" });
+  sim.free();
+});
+
+test("a scenario object gives the same run as the built-in case", () => {
+  const scenario = caseScenario("09");
+  assert.equal(scenario.initial.altitude, "0 ft");
+  const a = new Simulation(scenario);
+  const b = Simulation.fromCase("09");
+  a.run();
+  b.run();
+  assert.equal(a.digest(), b.digest());
+  // SI numbers instead of unit strings.
+  const si = structuredClone(scenario);
+  si.initial.velocity_ned = [0, 304.8, -304.8];
+  const c = new Simulation(si);
+  c.run();
+  assert.equal(c.digest(), a.digest(), "1000 ft/s is exactly 304.8 m/s");
+  for (const s of [a, b, c]) s.free();
+});
+
+test("bad input throws an Error naming what is wrong", () => {
+  const scenario = caseScenario("09");
+  const bad = (edit) => {
+    const s = structuredClone(scenario);
+    edit(s);
+    return () => new Simulation(s);
+  };
+  assert.throws(bad((s) => delete s.initial.altitude), { message: "scenario: initial.altitude: required field is missing" });
+  assert.throws(bad((s) => (s.initial.altitude = NaN)), { message: "scenario: initial.altitude: number is not finite (NaN)" });
+  assert.throws(bad((s) => (s.vehicle.mass = "1 slugs")), /vehicle\.mass: unknown unit 'slugs' for a mass/);
+  assert.throws(bad((s) => (s.initial.velocity_ned[2] = Infinity)), /initial\.velocity_ned\[2\]: number is not finite/);
+  assert.throws(() => new Simulation(42), /expected an object/);
+  assert.throws(() => Simulation.fromCase("99"), { message: /^unknown check-case '99' \(defined: 01, 02/ });
+  const sim = Simulation.fromCase("01");
+  assert.throws(() => sim.step(-1), /whole number of steps/);
+  assert.throws(() => sim.step(1.5), /whole number of steps/);
+  assert.throws(() => sim.runUntil(NaN), /not finite/);
+  assert.equal(sim.time, 0, "failed calls change nothing");
+  sim.step();
+  assert.equal(sim.time, 0.01);
+  sim.free();
+});
+
+test("a failing call leaves the simulation exactly as it was, and usable", () => {
+  const s = caseScenario("09");
+  s.vehicle.mass = "0.001 kg";
+  s.vehicle.aero.coefficients.CD = 1e200;
+  const sim = new Simulation(s);
+  const before = sim.toCsv();
+  assert.throws(() => sim.step(5), /non-finite/);
+  assert.equal(sim.time, 0);
+  assert.equal(sim.toCsv(), before);
+  assert.ok(Number.isFinite(sim.state().altitude_m));
+  sim.reset();
+  assert.equal(sim.sampleCount, 1);
+  sim.free();
+});
+
+test("free() closes a simulation clearly; it works with `using`", () => {
+  const sim = Simulation.fromCase("01");
+  assert.equal(typeof sim[Symbol.dispose], "function");
+  sim.free();
+  assert.throws(() => sim.time);
+  assert.throws(() => sim.step());
+});
+
+test("results are bit-identical to native (golden digests)", () => {
+  const golden = JSON.parse(readFileSync(path.join(root, "tests/golden/digests.json"), "utf8"));
+  for (const id of caseIds()) {
+    const sim = Simulation.fromCase(id);
+    sim.run();
+    assert.equal(sim.digest(), golden[id].split(" ")[0], `case ${id}`);
+    sim.free();
+  }
+});
+
+test("verification from JS gives the same report and numbers as the native `aloft verify`", () => {
+  const dir = dataDir();
+  const cases = caseIds().map((id) => verifyCase(id, caseFiles(dir, id)));
+  const ours = reportJson({ cases });
+  const native = execFileSync("cargo", ["run", "--quiet", "--release", "--bin", "aloft", "--", "verify", "--json", "--data", dir], {
+    cwd: root,
+    encoding: "utf8",
+  });
+  assert.equal(ours, native.trim(), "same JSON, byte for byte");
+  const table = formatReport({ cases });
+  const nativeTable = execFileSync("cargo", ["run", "--quiet", "--release", "--bin", "aloft", "--", "verify", "--data", dir], {
+    cwd: root,
+    encoding: "utf8",
+  });
+  // Identical but for the run time the CLI adds to its summary line.
+  assert.equal(table.trimEnd(), nativeTable.trimEnd().replace(/ \(\d+\.\d+ s\)$/, ""));
+  assert.equal(cases.find((c) => c.id === "03").status, "no-data");
+  assert.ok(cases.filter((c) => c.status === "pass").length === 8);
+});
+
+test("case helpers and unreadable files", () => {
+  assert.equal(caseFolder("07"), "Atmos_07_DroppedSphereSteadyWind");
+  assert.equal(toolFromFileName("07", "Atmos_07_sim_05.csv"), "05");
+  assert.equal(toolFromFileName("07", "README.txt"), undefined);
+  assert.throws(
+    () => verifyCase("01", { "Atmos_01_sim_01.csv": "time,altitudeMsl_ft\n0,1\n0.1,x\n" }),
+    { message: "Atmos_01_sim_01.csv: line 3: field 2 ('altitudeMsl_ft') is not a number: 'x'" },
+  );
+  assert.throws(() => verifyCase("01", { "Atmos_01_sim_01.csv": 5 }), /expected the file's text as a string/);
+});

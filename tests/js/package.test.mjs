@@ -1,0 +1,72 @@
+// The npm package as a user gets it: `npm pack` the built pkg/, install the tarball into an
+// empty folder, import it from an ES module there, fly case 01 for 30 s, and check the final
+// altitude against NASA's data.
+import { test } from "node:test";
+import assert from "node:assert/strict";
+import { execFileSync } from "node:child_process";
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
+import path from "node:path";
+import { fileURLToPath } from "node:url";
+
+import { caseFiles, dataDir } from "../../examples/node/nasa.mjs";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
+
+/** Altitude (ft) at the last row of a NASA CSV whose time is `t`. */
+function altitudeAt(text, t) {
+  const lines = text.trim().split("\n");
+  const header = lines[0].split(",");
+  const [ti, hi] = [header.indexOf("time"), header.indexOf("altitudeMsl_ft")];
+  for (const line of lines.slice(1).reverse()) {
+    const f = line.split(",");
+    if (Math.abs(Number(f[ti]) - t) < 1e-4) return Number(f[hi]);
+  }
+  throw new Error(`no row at t = ${t}`);
+}
+
+test("npm pack, install into an empty folder, import from ESM, fly case 01", () => {
+  const work = mkdtempSync(path.join(tmpdir(), "aloft-package-"));
+  try {
+    const packed = JSON.parse(
+      execFileSync("npm", ["pack", "--json", "--pack-destination", work, path.join(root, "pkg")], { encoding: "utf8" }),
+    );
+    const tarball = path.join(work, packed[0].filename);
+    const files = packed[0].files.map((f) => f.path).sort();
+    assert.deepEqual(files, ["README.md", "aloft.d.ts", "aloft.js", "aloft_bg.wasm", "package.json"]);
+
+    const app = path.join(work, "app");
+    execFileSync("mkdir", ["-p", app]);
+    writeFileSync(path.join(app, "package.json"), JSON.stringify({ name: "app", private: true, type: "module" }));
+    execFileSync("npm", ["install", "--no-audit", "--no-fund", "--offline", tarball], { cwd: app, stdio: "pipe" });
+    writeFileSync(
+      path.join(app, "main.mjs"),
+      `import { Simulation } from "aloft";
+const sim = Simulation.fromCase("01");
+sim.runUntil(30);
+console.log(JSON.stringify({ t: sim.time, h: sim.channel("altitudeMsl_ft").at(-1) }));
+sim.free();
+`,
+    );
+    const out = JSON.parse(execFileSync("node", ["main.mjs"], { cwd: app, encoding: "utf8" }));
+    assert.equal(out.t, 30);
+
+    // NASA's tools at t = 30 s: aloft must be closer to their median than the farthest tool.
+    const tools = Object.values(caseFiles(dataDir(), "01")).map((text) => altitudeAt(text, 30));
+    assert.ok(tools.length >= 4, "case 01 has six NASA tools");
+    const sorted = tools.slice().sort((a, b) => a - b);
+    const mid = sorted.length >> 1;
+    const median = sorted.length % 2 ? sorted[mid] : (sorted[mid - 1] + sorted[mid]) / 2;
+    const envelope = Math.max(...tools.map((h) => Math.abs(h - median)));
+    assert.ok(
+      Math.abs(out.h - median) <= envelope,
+      `final altitude ${out.h} ft: ${Math.abs(out.h - median)} ft from the NASA median ${median}, envelope ${envelope}`,
+    );
+    // And the package's typings ship with it.
+    const dts = readFileSync(path.join(app, "node_modules/aloft/aloft.d.ts"), "utf8");
+    assert.match(dts, /export interface Scenario/);
+    assert.match(dts, /static fromCase\(id: string\): Simulation;/);
+  } finally {
+    rmSync(work, { recursive: true, force: true });
+  }
+});

@@ -1,0 +1,30 @@
+// npm run build: the npm package (pkg/, for Node) and the web page (www/), with the page's
+// compact, gitignored copy of NASA's data (www/data/). Prints where to open the page.
+//   node tools/build.mjs [--data DIR]      (default: $ALOFT_NESC_DATA, else ../shared/nesc)
+import { execFileSync } from "node:child_process";
+import { existsSync } from "node:fs";
+import { fileURLToPath } from "node:url";
+import path from "node:path";
+
+const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
+const args = process.argv.slice(2);
+const dataAt = args.indexOf("--data");
+const data = dataAt >= 0 ? args[dataAt + 1] : process.env.ALOFT_NESC_DATA ?? "../shared/nesc";
+
+function run(cmd, cmdArgs) {
+  console.log(`$ ${cmd} ${cmdArgs.join(" ")}`);
+  execFileSync(cmd, cmdArgs, { cwd: root, stdio: "inherit" });
+}
+
+// One release build of the wasm, bound twice: for Node (CommonJS, the npm package) and for
+// browsers (an ES module the page imports).
+run("wasm-pack", ["build", "--release", "--target", "nodejs", "--out-dir", "pkg"]);
+run("wasm-pack", ["build", "--release", "--target", "web", "--out-dir", "www/pkg", "--no-pack"]);
+
+if (existsSync(path.resolve(root, data, "Atmospheric_checkcases"))) {
+  run("cargo", ["run", "--quiet", "--release", "--bin", "aloft", "--", "web-data", "--data", data, "--out", "www/data"]);
+} else {
+  console.warn(`no NASA data at ${data}: the page will show aloft's curves only (pass --data DIR or set ALOFT_NESC_DATA)`);
+}
+console.log(`\nThe page is built: serve www/ with any static file server and open it, for example\n` +
+  `  npm run serve                     (http://localhost:8080/)\n  python3 -m http.server -d www 8080`);
