@@ -16,10 +16,10 @@ function run(cmd, cmdArgs) {
   execFileSync(cmd, cmdArgs, { cwd: root, stdio: "inherit" });
 }
 
-// One release build of the wasm, bound twice: for Node (CommonJS, the npm package) and for
-// browsers (an ES module the page imports).
+// The npm package for Node (CommonJS; simulation and verification), and the page's build for
+// browsers (an ES module with the canvas drawing of feature "web").
 run("wasm-pack", ["build", "--release", "--target", "nodejs", "--out-dir", "pkg"]);
-run("wasm-pack", ["build", "--release", "--target", "web", "--out-dir", "www/pkg", "--no-pack"]);
+run("wasm-pack", ["build", "--release", "--target", "web", "--out-dir", "www/pkg", "--no-pack", "--", "--features", "web"]);
 
 if (existsSync(path.resolve(root, data, "Atmospheric_checkcases"))) {
   run("cargo", ["run", "--quiet", "--release", "--bin", "aloft", "--", "web-data", "--data", data, "--out", "www/data"]);

@@ -3,12 +3,13 @@
 //!
 //! The bindings mirror the core: [`Simulation`](simulation::JsSimulation) wraps
 //! [`crate::sim::Simulation`], the free functions wrap [`crate::check`], and
-//! [`CaseView`](page::CaseView) is what the web page draws. Values cross the boundary as
+//! `CaseView` (feature `web`, in the page's build only) is what the web page draws. Values cross the boundary as
 //! plain JS objects and `Float64Array` copies, never as views into wasm memory; every error
 //! is a thrown JS `Error` with the Rust message, and no call panics.
 #![cfg(target_arch = "wasm32")]
 
 mod convert;
+#[cfg(feature = "web")]
 mod page;
 mod simulation;
 mod types;
@@ -22,7 +23,9 @@ fn js_error(e: impl std::fmt::Display) -> JsError {
 }
 
 /// `performance.now()` where it exists (browsers, Node), else `Date.now()`; in ms.
+#[cfg(feature = "web")]
 fn now_ms() -> f64 {
+    use wasm_bindgen::JsCast as _;
     let global = js_sys::global();
     js_sys::Reflect::get(&global, &"performance".into())
         .ok()
@@ -34,5 +37,3 @@ fn now_ms() -> f64 {
         })
         .unwrap_or_else(js_sys::Date::now)
 }
-
-use wasm_bindgen::JsCast as _;

@@ -1,0 +1,9 @@
+// Must NOT compile: tests/js/types.test.mjs expects tsc to reject each marked line.
+import { Simulation, caseScenario } from "../../../pkg/aloft.js";
+
+const sim = Simulation.fromCase("01");
+sim.channel("altitude_feet"); // not a ChannelName
+const s = caseScenario("01");
+s.integrator = { method: "euler", step: "1 s" }; // no such integrator
+const n: string = sim.state().mach; // mach is a number
+export { n };
