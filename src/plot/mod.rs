@@ -4,6 +4,7 @@
 //! The figures are computed first ([`channel_figure`], [`ground_track`]) as plain data, then
 //! drawn ([`draw_channel`], [`draw_track`]); the data half is tested natively.
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -223,26 +224,26 @@ fn bounds<'a>(curves: impl Iterator<Item = &'a Curve>) -> (f64, f64, f64, f64) {
 }
 
 type DrawResult = Result<(), String>;
+type Chart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
 
 fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }
 
-/// Draw `curves` (aloft last, on top) into a chart on `area`.
-fn draw_curves<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    title: &str,
-    x_desc: &str,
-    y_desc: &str,
-    ours: &Curve,
-    tools: &[Curve],
+/// A chart on `area` over the given (already padded) ranges, with its axes and grid drawn.
+fn chart<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: Option<&str>,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    (x_desc, y_desc): (&str, &str),
     style: &Style,
-) -> DrawResult {
-    let (x0, x1, y0, y1) = bounds(tools.iter().chain(std::iter::once(ours)));
-    let (x0, x1) = padded(x0, x1);
-    let (y0, y1) = padded(y0, y1);
-    let mut chart = ChartBuilder::on(area)
-        .caption(title, ("sans-serif", style.font(15.0)))
+) -> Result<Chart<'a, DB>, String> {
+    let mut builder = ChartBuilder::on(area);
+    if let Some(title) = title {
+        builder.caption(title, ("sans-serif", style.font(15.0)));
+    }
+    let mut chart = builder
         .margin(style.px(6.0))
         .x_label_area_size(style.px(34.0))
         .y_label_area_size(style.px(96.0))
@@ -260,42 +261,65 @@ fn draw_curves<DB: DrawingBackend>(
         .light_line_style(RGBColor(0xee, 0xee, 0xee))
         .draw()
         .map_err(err)?;
-    let width = style.px(1.5);
-    for (i, c) in tools.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
-        for (k, piece) in c.pieces.iter().enumerate() {
-            let s = chart
-                .draw_series(LineSeries::new(piece.iter().copied(), color.stroke_width(width)))
-                .map_err(err)?;
-            if k == 0 {
-                s.label(c.label.clone()).legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(width))
-                });
-            }
-        }
-    }
-    let ours_width = style.px(2.0);
-    for (k, piece) in ours.pieces.iter().enumerate() {
-        let s = chart
-            .draw_series(LineSeries::new(
-                piece.iter().copied(),
-                OURS.stroke_width(ours_width),
-            ))
-            .map_err(err)?;
-        if k == 0 {
-            s.label(ours.label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], OURS.stroke_width(ours_width))
-            });
-        }
-    }
+    Ok(chart)
+}
+
+/// The legend of every labelled series, drawn last.
+fn legend<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    position: SeriesLabelPosition,
+    style: &Style,
+) -> DrawResult {
     chart
         .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
+        .position(position)
         .label_font(("sans-serif", style.font(11.0)))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(0xbb, 0xbb, 0xbb))
         .draw()
         .map_err(err)
+}
+
+/// A curve's pieces as line series, the first of them labelled for the legend.
+fn line<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    curve: &Curve,
+    style: ShapeStyle,
+) -> DrawResult {
+    for (k, piece) in curve.pieces.iter().enumerate() {
+        let series = chart
+            .draw_series(LineSeries::new(piece.iter().copied(), style))
+            .map_err(err)?;
+        if k == 0 {
+            series
+                .label(curve.label.clone())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+        }
+    }
+    Ok(())
+}
+
+/// A chart of every tool's curve and aloft's on top of them, with its legend.
+fn draw_curves<'a, DB: DrawingBackend + 'a>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    descs: (&str, &str),
+    ours: &Curve,
+    tools: &[Curve],
+    style: &Style,
+) -> Result<Chart<'a, DB>, String> {
+    let (x0, x1, y0, y1) = bounds(tools.iter().chain(std::iter::once(ours)));
+    let mut chart = chart(area, Some(title), padded(x0, x1), padded(y0, y1), descs, style)?;
+    for (i, c) in tools.iter().enumerate() {
+        line(
+            &mut chart,
+            c,
+            PALETTE[i % PALETTE.len()].stroke_width(style.px(1.5)),
+        )?;
+    }
+    line(&mut chart, ours, OURS.stroke_width(style.px(2.0)))?;
+    legend(&mut chart, SeriesLabelPosition::UpperRight, style)?;
+    Ok(chart)
 }
 
 /// Draw a channel figure: the channel against time on top, aloft's error against the NASA
@@ -315,14 +339,13 @@ pub fn draw_channel<DB: DrawingBackend>(
     draw_curves(
         &top,
         &fig.channel,
-        "time (s)",
-        &y_desc,
+        ("time (s)", &y_desc),
         &fig.ours,
         &fig.tools,
         style,
     )?;
 
-    let (t0, t1) = padded(
+    let times = padded(
         fig.error.first().map_or(0.0, |p| p.0),
         fig.error.last().map_or(1.0, |p| p.0),
     );
@@ -331,29 +354,12 @@ pub fn draw_channel<DB: DrawingBackend>(
         lo = lo.min(e).min(a);
         hi = hi.max(e).max(b);
     }
-    let (lo, hi) = padded(lo, hi);
-    let mut chart = ChartBuilder::on(&bottom)
-        .margin(style.px(6.0))
-        .x_label_area_size(style.px(34.0))
-        .y_label_area_size(style.px(96.0))
-        .build_cartesian_2d(t0..t1, lo..hi)
-        .map_err(err)?;
-    let (ts, es) = (t1 - t0, hi - lo);
-    chart
-        .configure_mesh()
-        .x_desc("time (s)")
-        .y_desc(format!("aloft − median ({})", fig.unit))
-        .x_label_formatter(&|v| tick_label(*v, ts))
-        .y_label_formatter(&|v| tick_label(*v, es))
-        .label_style(("sans-serif", style.font(11.0)))
-        .axis_desc_style(("sans-serif", style.font(12.0)))
-        .light_line_style(RGBColor(0xee, 0xee, 0xee))
-        .draw()
-        .map_err(err)?;
+    let e_desc = format!("aloft − median ({})", fig.unit);
+    let mut chart = chart(&bottom, None, times, padded(lo, hi), ("time (s)", &e_desc), style)?;
     if fig.error.is_empty() {
         return Ok(());
     }
-    let band_color = RGBColor(0x1f, 0x77, 0xb4);
+    let band = RGBColor(0x1f, 0x77, 0xb4).mix(0.25).filled();
     let polygon: Vec<(f64, f64)> = fig
         .band
         .iter()
@@ -361,30 +367,16 @@ pub fn draw_channel<DB: DrawingBackend>(
         .chain(fig.band.iter().rev().map(|&(t, a, _)| (t, a)))
         .collect();
     chart
-        .draw_series(std::iter::once(Polygon::new(
-            polygon,
-            band_color.mix(0.25).filled(),
-        )))
+        .draw_series(std::iter::once(Polygon::new(polygon, band)))
         .map_err(err)?
         .label("NASA envelope (min..max of the tools − median)")
-        .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 18, y + 4)], band_color.mix(0.25).filled()));
-    let width = style.px(2.0);
-    chart
-        .draw_series(LineSeries::new(
-            fig.error.iter().copied(),
-            OURS.stroke_width(width),
-        ))
-        .map_err(err)?
-        .label("aloft − NASA median")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], OURS.stroke_width(width)));
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperLeft)
-        .label_font(("sans-serif", style.font(11.0)))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(0xbb, 0xbb, 0xbb))
-        .draw()
-        .map_err(err)
+        .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 18, y + 4)], band));
+    let error = Curve {
+        label: "aloft − NASA median".into(),
+        pieces: vec![fig.error.clone()],
+    };
+    line(&mut chart, &error, OURS.stroke_width(style.px(2.0)))?;
+    legend(&mut chart, SeriesLabelPosition::UpperLeft, style)
 }
 
 /// Draw a ground track (longitude against latitude), with aloft's start (circle) and end
@@ -398,34 +390,20 @@ pub fn draw_track<DB: DrawingBackend>(
     style: &Style,
 ) -> DrawResult {
     area.fill(&WHITE).map_err(err)?;
-    draw_curves(
-        area,
-        "ground track",
-        "longitude (deg)",
-        "latitude (deg)",
-        &fig.ours,
-        &fig.tools,
-        style,
-    )?;
-    // Markers in pixel space, on the plotting area the curves used.
+    let descs = ("longitude (deg)", "latitude (deg)");
+    let mut chart = draw_curves(area, "ground track", descs, &fig.ours, &fig.tools, style)?;
     let points: Vec<(f64, f64)> = fig.ours.pieces.iter().flatten().copied().collect();
     let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
         return Ok(());
     };
-    let (x0, x1, y0, y1) = bounds(fig.tools.iter().chain(std::iter::once(&fig.ours)));
-    let ((x0, x1), (y0, y1)) = (padded(x0, x1), padded(y0, y1));
-    let chart = ChartBuilder::on(area)
-        .caption("", ("sans-serif", style.font(15.0)))
-        .margin(style.px(6.0))
-        .x_label_area_size(style.px(34.0))
-        .y_label_area_size(style.px(96.0))
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(err)?;
-    let plot = chart.plotting_area();
     let r = style.px(5.0) as i32;
-    plot.draw(&Circle::new(first, r, OURS.stroke_width(style.px(2.0))))
+    chart
+        .draw_series([
+            Circle::new(first, r, OURS.stroke_width(style.px(2.0))),
+            Circle::new(last, r, OURS.filled()),
+        ])
         .map_err(err)?;
-    plot.draw(&Circle::new(last, r, OURS.filled())).map_err(err)
+    Ok(())
 }
 
 #[cfg(test)]
