@@ -50,13 +50,40 @@ pub fn run_case(id: &str) -> Result<(Simulation, Recorder)> {
 /// # Errors
 /// A failed simulation.
 pub fn run_scenario(scenario: Scenario) -> Result<(Simulation, Recorder)> {
-    let mut dispersed = scenario.clone();
-    dispersed.planet.atmosphere = Atmosphere::Us1976Dispersed(TOOL_ATMOSPHERE_SPREAD);
+    let dispersed = dispersed_run(&scenario)?;
     let mut sim = Simulation::new(scenario)?;
     sim.run()?;
-    let mut other = Simulation::new(dispersed)?;
-    other.run()?;
-    Ok((sim, other.recorder().clone()))
+    Ok((sim, dispersed))
+}
+
+/// The recording of `scenario` run to its duration with the atmosphere dispersed by
+/// [`TOOL_ATMOSPHERE_SPREAD`]: the twin run whose distance from the nominal one is the
+/// atmosphere floor of the family test.
+///
+/// # Errors
+/// A failed simulation.
+pub fn dispersed_run(scenario: &Scenario) -> Result<Recorder> {
+    let mut dispersed = scenario.clone();
+    dispersed.planet.atmosphere = Atmosphere::Us1976Dispersed(TOOL_ATMOSPHERE_SPREAD);
+    let mut sim = Simulation::new(dispersed)?;
+    sim.run()?;
+    Ok(sim.recorder().clone())
+}
+
+/// Parse the NASA files of case `id` among `files` (`(file name, CSV text)`; files of
+/// other cases are ignored), sorted by tool number.
+///
+/// # Errors
+/// [`Error::Data`] naming the file and line that cannot be read.
+pub fn parse_tools(id: &str, files: &[(String, String)]) -> Result<Vec<ToolData>> {
+    let mut tools = Vec::new();
+    for (name, text) in files {
+        if let Some(tool) = tool_from_file_name(id, name) {
+            tools.push(ToolData::parse(&tool, name, text)?);
+        }
+    }
+    tools.sort_by(|a, b| a.tool.cmp(&b.tool));
+    Ok(tools)
 }
 
 /// The built-in check-case definitions: NASA id and JSON text.
@@ -182,14 +209,8 @@ pub fn verify_scenario(scenario: Scenario, files: &[(String, String)]) -> Result
             "the scenario has no verification section",
         ));
     }
+    let tools = parse_tools(&id, files)?;
     let (sim, dispersed) = run_scenario(scenario)?;
-    let mut tools = Vec::new();
-    for (name, text) in files {
-        if let Some(tool) = tool_from_file_name(&id, name) {
-            tools.push(ToolData::parse(&tool, name, text)?);
-        }
-    }
-    tools.sort_by(|a, b| a.tool.cmp(&b.tool));
     Ok(compare_case(&sim, &dispersed, &tools))
 }
 

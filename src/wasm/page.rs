@@ -32,24 +32,14 @@ impl CaseView {
     ) -> Result<CaseView, JsError> {
         let files = files(&tool_files)?;
         let scenario = check::case_scenario(id).map_err(js_error)?;
-        let mut dispersed_scenario = scenario.clone();
-        dispersed_scenario.planet.atmosphere =
-            crate::atmosphere::Atmosphere::Us1976Dispersed(check::TOOL_ATMOSPHERE_SPREAD);
+        let tools = check::parse_tools(id, &files).map_err(js_error)?;
         let t0 = now_ms();
         let mut sim = Simulation::new(scenario).map_err(js_error)?;
         sim.run().map_err(js_error)?;
         let run_ms = now_ms() - t0;
         let t1 = now_ms();
-        let mut dispersed = Simulation::new(dispersed_scenario).map_err(js_error)?;
-        dispersed.run().map_err(js_error)?;
-        let mut tools = Vec::new();
-        for (name, text) in &files {
-            if let Some(tool) = check::tool_from_file_name(id, name) {
-                tools.push(ToolData::parse(&tool, name, text).map_err(js_error)?);
-            }
-        }
-        tools.sort_by(|a, b| a.tool.cmp(&b.tool));
-        let report = check::compare_case(&sim, dispersed.recorder(), &tools);
+        let dispersed = check::dispersed_run(sim.scenario()).map_err(js_error)?;
+        let report = check::compare_case(&sim, &dispersed, &tools);
         let verify_ms = now_ms() - t1;
         Ok(Self {
             sim,
