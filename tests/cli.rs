@@ -169,7 +169,7 @@ fn an_unreadable_nasa_file_is_named() {
     let o = aloft(&["verify", "--data", dir.to_str().unwrap(), "--case", "01"]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).contains("Atmos_01_sim_01.csv: line 3: field 2 ('altitudeMsl_ft') is not a number"),
+        stderr(&o).contains("Atmos_01_sim_01.csv: line 3: field 2 ('altitudeMsl_ft') is not a finite number"),
         "{}",
         stderr(&o)
     );

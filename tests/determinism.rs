@@ -99,3 +99,25 @@ fn dormand_prince_resumes_bit_identically_across_run_until_calls() {
     );
     assert_eq!(a.state_vector(), b.state_vector());
 }
+
+#[test]
+fn dormand_prince_steps_land_on_exact_output_times() {
+    let text = check::case_json("09").unwrap().replace(
+        r#""method": "rk4",
+    "step": "0.01 s""#,
+        r#""method": "dopri5", "rtol": 1e-10, "atol": 1e-10"#,
+    );
+    let mut a = Simulation::from_json(&text).unwrap();
+    for k in 1..=300 {
+        a.step().unwrap();
+        assert_eq!(a.time(), k as f64 * 0.1, "step {k}");
+        assert_eq!(a.recorder().len(), k + 1);
+    }
+    let mut b = Simulation::from_json(&text).unwrap();
+    b.run().unwrap();
+    assert_eq!(
+        a.recorder(),
+        b.recorder(),
+        "stepping and running record the same samples"
+    );
+}

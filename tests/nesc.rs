@@ -302,3 +302,50 @@ fn nesc_the_web_pages_compact_data_verifies_to_the_same_figures() {
         assert_eq!(a, b, "case {id}");
     }
 }
+
+#[test]
+fn nesc_ned_rate_frame_matches_sim05_case_15_initial_rates() {
+    // Case 15 (F-16 circling at 89.95° N) starts with body rates zero relative to the local
+    // NED frame in sim05: ω_b/i = C_b←ned (ω_e + transport rate). Rebuild that from row 0 of
+    // sim05's file with RateFrame::Ned and compare with the inertial rates it prints.
+    use aloft::dynamics::{InitialConditions, Planet, RateFrame, RigidBody};
+    use aloft::earth::Geodetic;
+    use aloft::math::DVec3;
+    use aloft::units::{DEG, FT};
+    let path = data_dir().join("Atmospheric_checkcases/Atmos_15_CircleNorthPole/Atmos_15_sim_05.csv");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let d = ToolData::parse("05", "Atmos_15_sim_05.csv", &text).unwrap();
+    let row0 = |c: &str| d.column(c).unwrap()[0];
+    // The planet of every F-16 case: WGS-84 with J2, as in case 01.
+    let planet: Planet = check::case_scenario("01").unwrap().planet;
+    let ic = InitialConditions {
+        position: Geodetic {
+            lat: row0("latitude_deg") * DEG,
+            lon: row0("longitude_deg") * DEG,
+            alt: row0("altitudeMsl_ft") * FT,
+        },
+        v_ned: DVec3::new(
+            row0("feVelocity_ft_s_X"),
+            row0("feVelocity_ft_s_Y"),
+            row0("feVelocity_ft_s_Z"),
+        ) * FT,
+        euler: DVec3::new(
+            row0("eulerAngle_deg_Yaw"),
+            row0("eulerAngle_deg_Pitch"),
+            row0("eulerAngle_deg_Roll"),
+        ) * DEG,
+        body_rate: DVec3::ZERO,
+        rate_frame: RateFrame::Ned,
+    };
+    let w = RigidBody::from_initial(&planet, &ic).w_b_i / DEG;
+    let nasa = DVec3::new(
+        row0("bodyAngularRateWrtEi_deg_s_Roll"),
+        row0("bodyAngularRateWrtEi_deg_s_Pitch"),
+        row0("bodyAngularRateWrtEi_deg_s_Yaw"),
+    );
+    // sim05 prints full doubles; 1e-9 deg/s is roundoff of the transport rate near the pole.
+    assert!(
+        (w - nasa).abs().max_element() < 1e-9,
+        "aloft {w:?} vs sim05 {nasa:?}"
+    );
+}

@@ -183,3 +183,52 @@ fn a_failing_adaptive_step_is_refused_and_left_unchanged() {
     assert_eq!(sim.recorder(), before.recorder());
     assert!(sim.run_until(f64::NAN).is_err());
 }
+
+#[test]
+fn a_run_that_fails_midway_is_undone_entirely() {
+    // Case 3 with a violently destabilising pitch derivative: the first steps are fine,
+    // then the state overflows. run_until must leave the simulation where it started.
+    let text = aloft::check::case_json("03")
+        .unwrap()
+        .replace("\"Cmq\": -1.0", "\"Cmq\": 1e7");
+    let mut sim = Simulation::from_json(&text).unwrap();
+    sim.step_n(2).unwrap();
+    let before = sim.clone();
+    let e = sim.run_until(30.0).unwrap_err();
+    assert!(e.to_string().contains("non-finite"), "{e}");
+    assert_eq!(sim.time(), before.time());
+    assert_eq!(sim.state_vector(), before.state_vector());
+    assert_eq!(sim.recorder(), before.recorder());
+    let e = sim.step_n(100_000).unwrap_err();
+    assert!(e.to_string().starts_with("simulation: step "), "{e}");
+    assert_eq!(sim.state_vector(), before.state_vector());
+    // Still usable: it steps again from where it is.
+    sim.step().unwrap();
+    assert!(sim.time() > before.time());
+}
+
+#[test]
+fn run_until_refuses_to_go_back_and_accepts_staying() {
+    let mut sim = Simulation::from_case("01").unwrap();
+    sim.run_until(1.0).unwrap();
+    sim.run_until(1.0).unwrap();
+    sim.run_until(0.995).unwrap(); // within the current RK4 step: already there
+    assert_eq!(sim.time(), 1.0);
+    let e = sim.run_until(0.5).unwrap_err().to_string();
+    assert!(e.contains("0.5 s is before the current time 1 s"), "{e}");
+}
+
+#[test]
+fn scenarios_that_would_record_too_much_are_refused() {
+    let e = error_of(|v| v["duration"] = "1e13 s".into());
+    assert!(
+        e.starts_with("scenario: output_step: 10000000000000 s at 0.1 s is 100000000000000 samples"),
+        "{e}"
+    );
+}
+
+#[test]
+fn out_of_range_roll_names_roll() {
+    let e = error_of(|v| v["initial"]["attitude"]["roll"] = "400 deg".into());
+    assert!(e.starts_with("scenario: initial.attitude.roll: 400"), "{e}");
+}

@@ -59,10 +59,12 @@ function renderSummary(report) {
     const tr = document.createElement("tr");
     tr.dataset.channel = c.name;
     tr.dataset.pass = String(c.pass);
+    tr.dataset.withinFamily = String(c.within_family);
+    if (!c.within_family && c.pass) tr.title = `passes on the floor (${c.floor_basis}): distance exceeds the diameter by less than the resolution to which it is known`;
     const cells = [
       c.name, c.unit, fmt(c.max_err), c.t_max_err.toFixed(1), fmt(c.envelope),
       c.ratio === null ? "–" : c.ratio.toFixed(3), fmt(c.distance), fmt(c.diameter + c.floor),
-      c.pass ? "pass" : "FAIL",
+      c.pass ? (c.within_family ? "pass" : "pass (floor)") : "FAIL",
     ];
     cells.forEach((text, i) => {
       const td = document.createElement("td");
@@ -111,6 +113,9 @@ async function show(id) {
     $("#timing").textContent =
       `aloft flew ${view.duration} s of this case in ${view.runMs.toFixed(1)} ms in your browser ` +
       `(verification, with its second run, ${view.verifyMs.toFixed(1)} ms).`;
+    renderSummary(report);
+    draw();
+    // "ready" only once the case is drawn.
     const note = $("#data-note");
     if (view.hasData) {
       note.hidden = true;
@@ -123,8 +128,6 @@ async function show(id) {
       note.hidden = false;
       setStatus("ready", `Case ${id}: no NASA data, aloft only`);
     }
-    renderSummary(report);
-    draw();
     location.hash = `case=${id}`;
   } catch (e) {
     if (mine === generation) showError(`Case ${id}: ${e.message ?? e}`);

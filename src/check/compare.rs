@@ -55,7 +55,12 @@ pub struct ChannelReport {
     pub rmse: BTreeMap<String, f64>,
     /// Tools compared on this channel.
     pub tools: Vec<String>,
-    /// The family test.
+    /// Compared tools whose data does not cover the whole run (the channel fails then).
+    pub incomplete: Vec<String>,
+    /// Whether aloft is within the tools' diameter without the floor.
+    pub within_family: bool,
+    /// The family test: distance ≤ diameter + floor, every tool covering the whole run,
+    /// and aloft's values finite.
     pub pass: bool,
 }
 
@@ -69,14 +74,24 @@ fn diff(a: f64, b: f64, wraps: bool) -> f64 {
     }
 }
 
-fn median(values: &mut [f64]) -> f64 {
+/// The median of the tools' values at one instant and their lowest and highest, unwrapped
+/// around the first for angles. `values` is reordered; `None` when it is empty.
+#[must_use]
+pub fn median_spread(values: &mut [f64], wraps: bool) -> Option<(f64, f64, f64)> {
+    let reference = *values.first()?;
+    if wraps {
+        for v in values.iter_mut() {
+            *v = reference + diff(*v, reference, true);
+        }
+    }
     values.sort_by(f64::total_cmp);
     let n = values.len();
-    if n % 2 == 1 {
+    let median = if n % 2 == 1 {
         values[n / 2]
     } else {
         0.5 * (values[n / 2 - 1] + values[n / 2])
-    }
+    };
+    Some((median, values[0], values[n - 1]))
 }
 
 /// Relative print resolution of the NASA files: the full-precision tools print 12 or
@@ -131,15 +146,16 @@ pub fn compare_channel(
     let mut sq = vec![0.0; n_tools];
     let mut count = vec![0usize; n_tools];
     let mut vals: Vec<Option<f64>> = vec![None; n_tools];
-    let mut unwrapped: Vec<f64> = Vec::with_capacity(n_tools);
+    let mut present: Vec<f64> = Vec::with_capacity(n_tools);
     let mut magnitude: f64 = 0.0;
+    // A non-finite value of ours can never pass (NaN would vanish in max()).
+    let mut finite = true;
     for (&t, &y) in times.iter().zip(our) {
+        finite &= y.is_finite();
         for (slot, (td, col)) in vals.iter_mut().zip(&tools) {
             *slot = td.sample(col, t, wraps);
         }
-        unwrapped.clear();
-        let reference = vals.iter().flatten().next().copied();
-        let Some(reference) = reference else { continue };
+        present.clear();
         for (i, v) in vals.iter().enumerate() {
             let Some(v) = *v else { continue };
             let d = diff(y, v, wraps).abs();
@@ -147,21 +163,29 @@ pub fn compare_channel(
             magnitude = magnitude.max(v.abs());
             sq[i] += d * d;
             count[i] += 1;
-            unwrapped.push(reference + diff(v, reference, wraps));
+            present.push(v);
             for w in vals[i + 1..].iter().flatten() {
                 diameter = diameter.max(diff(v, *w, wraps).abs());
             }
         }
-        let m = median(&mut unwrapped);
+        let Some((m, lo, hi)) = median_spread(&mut present, wraps) else {
+            continue;
+        };
         let e = diff(y, m, wraps).abs();
         if e > max_err {
             max_err = e;
             t_max_err = t;
         }
-        for v in &unwrapped {
-            envelope = envelope.max((v - m).abs());
-        }
+        envelope = envelope.max(m - lo).max(hi - m);
     }
+    // Every compared tool must cover the whole run: a short file would otherwise be
+    // compared on the part it has and could hide a divergence.
+    let incomplete: Vec<String> = tools
+        .iter()
+        .zip(&count)
+        .filter(|(_, &c)| c < times.len())
+        .map(|((td, _), _)| td.tool.clone())
+        .collect();
     let mut rmse = BTreeMap::new();
     for (i, (td, _)) in tools.iter().enumerate() {
         if count[i] > 0 {
@@ -200,7 +224,9 @@ pub fn compare_channel(
         rmse_avg,
         rmse,
         tools: tools.iter().map(|(t, _)| t.tool.clone()).collect(),
-        pass: distance <= diameter + floor,
+        within_family: finite && distance <= diameter,
+        pass: finite && incomplete.is_empty() && distance <= diameter + floor,
+        incomplete,
     })
 }
 
@@ -302,5 +328,39 @@ mod tests {
         let r = compare_channel(&rec, &rec, c, &refs, &spec).unwrap();
         assert_eq!(r.tools, vec!["01".to_string()]);
         assert!((r.distance - 1.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_tool_that_does_not_cover_the_run_fails_the_channel() {
+        let (rec, spec) = fixture();
+        let c = "altitudeMsl_ft";
+        let full = tool("01", &rec, c, |_, y| y + 1.0);
+        let mut short = tool("02", &rec, c, |_, y| y - 1.0);
+        short.time.truncate(3);
+        short.columns[0].1.truncate(3);
+        let r = compare_channel(&rec, &rec, c, &[&full, &short], &spec).unwrap();
+        assert_eq!(r.incomplete, vec!["02".to_string()]);
+        assert!(r.distance <= r.diameter, "inside the family where both report...");
+        assert!(!r.pass, "...but a short file fails the channel");
+    }
+
+    #[test]
+    fn within_family_tells_the_floor_apart() {
+        let (rec, mut spec) = fixture();
+        let c = "altitudeMsl_ft";
+        spec.floors = vec![crate::scenario::Floor {
+            channel: c.into(),
+            value: 0.5,
+            reason: "test".into(),
+        }];
+        // Two tools that agree, 0.25 ft from us: outside the zero diameter, inside the floor.
+        let tools = [
+            tool("01", &rec, c, |_, y| y + 0.25),
+            tool("02", &rec, c, |_, y| y + 0.25),
+        ];
+        let refs: Vec<&ToolData> = tools.iter().collect();
+        let r = compare_channel(&rec, &rec, c, &refs, &spec).unwrap();
+        assert!(r.pass && !r.within_family);
+        assert_eq!(r.floor_basis, "written");
     }
 }

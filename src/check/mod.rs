@@ -9,7 +9,7 @@ mod compare;
 mod reference;
 mod report;
 
-pub use compare::{compare_channel, is_excluded, ChannelReport};
+pub use compare::{compare_channel, is_excluded, median_spread, ChannelReport};
 pub use reference::{compact_csv, tool_from_file_name, ToolData};
 pub use report::{format_case_table, format_summary, Report};
 

@@ -2,10 +2,34 @@
 //!
 //! The files are heterogeneous: each tool writes its own subset of columns, one writes a
 //! duplicate column, one writes float32 time stamps, one drifts by 1e-11 s. This reader
-//! takes them as they are: columns by name (the first of duplicates wins), times as
-//! written (resampling happens in the comparison).
+//! takes columns by name (the first of duplicates wins) and gives each time stamp back the
+//! nominal value it stands for ([`nominal_time`]); resampling happens in the comparison.
 
 use crate::error::{Error, Result};
+
+/// The nominal time a NASA time stamp stands for. The tools sample on millisecond grids but
+/// sim05 writes its times as float32 (`0.10000000149011612` for 0.1 s, up to 1e-6 s off at
+/// 30 s) and sim06 drifts by ~1e-11 s. Interpolating at the written time would add
+/// speed × offset to every value (1e-3 ft at 1500 ft/s), far more than the tools' own
+/// differences in some channels. A stamp within its own representation error of a whole
+/// millisecond (half a float32 ulp when it is exactly a float32, else 1e-9 s) is that
+/// millisecond; any other stamp is kept as written.
+#[must_use]
+pub fn nominal_time(t: f64) -> f64 {
+    let ms = (t * 1000.0).round() / 1000.0;
+    let single = t as f32;
+    let tolerance = if f64::from(single) == t && t != 0.0 {
+        let ulp = f64::from(f32::from_bits(single.abs().to_bits() + 1)) - f64::from(single.abs());
+        0.5 * ulp
+    } else {
+        1e-9
+    };
+    if (t - ms).abs() <= tolerance {
+        ms
+    } else {
+        t
+    }
+}
 
 /// One NASA tool's time history for one case.
 #[derive(Clone, Debug, PartialEq)]
@@ -62,11 +86,11 @@ impl ToolData {
             fields.clear();
             for (j, f) in line.split(',').enumerate() {
                 let f = f.trim();
-                let v: f64 = f.parse().map_err(|_| {
+                let v: f64 = f.parse().ok().filter(|v: &f64| v.is_finite()).ok_or_else(|| {
                     err(
                         lineno,
                         format!(
-                            "field {} ('{}') is not a number: '{f}'",
+                            "field {} ('{}') is not a finite number: '{f}'",
                             j + 1,
                             names.get(j).unwrap_or(&"?")
                         ),
@@ -80,7 +104,7 @@ impl ToolData {
                     format!("{} fields, but the header has {}", fields.len(), names.len()),
                 ));
             }
-            let t = fields[time_col];
+            let t = nominal_time(fields[time_col]);
             if let Some(&last) = time.last() {
                 if t < last {
                     return Err(err(lineno, format!("time goes backwards ({t} after {last})")));
@@ -174,11 +198,10 @@ pub fn compact_csv(source: &str, text: &str, columns: &[String], grid: &[f64]) -
     let mut times = Vec::with_capacity(rows.len());
     for (k, row) in rows.iter().enumerate() {
         let field = row.split(',').nth(time_col).unwrap_or("").trim();
-        times.push(
-            field
-                .parse::<f64>()
-                .map_err(|_| err(k + 2, format!("time '{field}' is not a number")))?,
-        );
+        let t: f64 = field
+            .parse()
+            .map_err(|_| err(k + 2, format!("time '{field}' is not a number")))?;
+        times.push(nominal_time(t));
     }
     let mut keep = vec![false; rows.len()];
     for &t in grid {
@@ -238,7 +261,13 @@ mod tests {
         let e = ToolData::parse("01", "Atmos_01_sim_01.csv", "time,a\n0,1\n0.1,x\n").unwrap_err();
         assert_eq!(
             e.to_string(),
-            "Atmos_01_sim_01.csv: line 3: field 2 ('a') is not a number: 'x'"
+            "Atmos_01_sim_01.csv: line 3: field 2 ('a') is not a finite number: 'x'"
+        );
+        let e = ToolData::parse("01", "f.csv", "time,a\n0,1\n0.1,NaN\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("line 3: field 2 ('a') is not a finite number: 'NaN'"),
+            "{e}"
         );
         let e = ToolData::parse("01", "f.csv", "time,a\n0,1,2\n").unwrap_err();
         assert!(
@@ -248,6 +277,20 @@ mod tests {
         let e = ToolData::parse("01", "f.csv", "a,b\n").unwrap_err();
         assert!(e.to_string().contains("no 'time' column"));
         assert!(ToolData::parse("01", "f.csv", "").is_err());
+    }
+
+    #[test]
+    fn time_stamps_get_their_nominal_values() {
+        // sim05's float32 stamps, sim06's drift, and exact values.
+        assert_eq!(nominal_time(0.009_999_999_776_482_582), 0.01);
+        assert_eq!(nominal_time(0.100_000_001_490_116_12), 0.1);
+        assert_eq!(nominal_time(f64::from(25.7f32)), 25.7);
+        assert_eq!(nominal_time(29.900_000_000_013_56), 29.9);
+        assert_eq!(nominal_time(0.0), 0.0);
+        assert_eq!(nominal_time(30.0), 30.0);
+        // A stamp that is really between milliseconds stays as written.
+        assert_eq!(nominal_time(0.0125), 0.0125);
+        assert_eq!(nominal_time(1.000_01), 1.000_01);
     }
 
     #[test]

@@ -119,8 +119,20 @@ pub fn format_case_table(c: &CaseReport) -> String {
             num(ch.envelope),
             ch.ratio.map_or("-".to_string(), |r| format!("{r:.2}")),
             num(ch.rmse_avg),
-            if ch.pass { "pass" } else { "FAIL" }
+            match (ch.pass, ch.within_family) {
+                (true, true) => "pass",
+                (true, false) => "pass (floor)",
+                (false, _) => "FAIL",
+            }
         );
+        if !ch.incomplete.is_empty() {
+            let _ = writeln!(
+                s,
+                "  {:<34} sims {} do not cover the whole run: FAIL",
+                "",
+                ch.incomplete.join(", ")
+            );
+        }
     }
     for m in &c.missing {
         let _ = writeln!(s, "  {m:<34} no tool reports this channel: FAIL");
@@ -132,21 +144,25 @@ pub fn format_case_table(c: &CaseReport) -> String {
 #[must_use]
 pub fn format_summary(r: &Report, seconds: Option<f64>) -> String {
     let count = |st: Status| r.cases.iter().filter(|c| c.status == st).count();
-    let channels: usize = r.cases.iter().map(|c| c.channels.len()).sum();
-    let passed_channels: usize = r
-        .cases
-        .iter()
-        .map(|c| c.channels.iter().filter(|x| x.pass).count())
-        .sum();
+    let channels = r.cases.iter().flat_map(|c| &c.channels);
+    let total = channels.clone().count();
+    let passed = channels.clone().filter(|x| x.pass).count();
+    let within = channels.filter(|x| x.pass && x.within_family).count();
+    let verdict = if !r.passed() {
+        "NOT VERIFIED"
+    } else if total == 0 {
+        "NOTHING COMPARED"
+    } else {
+        "VERIFIED"
+    };
     let mut s = format!(
-        "{}: {} cases: {} pass, {} fail, {} no data; {}/{} channels pass",
-        if r.passed() { "VERIFIED" } else { "NOT VERIFIED" },
+        "{verdict}: {} cases: {} pass, {} fail, {} no data; {passed}/{total} channels pass \
+         ({within} within the tools' diameter, {} by its resolution floor)",
         r.cases.len(),
         count(Status::Pass),
         count(Status::Fail),
         count(Status::NoData),
-        passed_channels,
-        channels
+        passed - within,
     );
     if let Some(t) = seconds {
         let _ = write!(s, " ({t:.2} s)");

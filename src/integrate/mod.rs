@@ -17,6 +17,13 @@ pub trait OdeSystem {
     fn derivative(&self, t: f64, x: &[f64], dx: &mut [f64]);
     /// Restore invariants after an accepted step. Default: nothing.
     fn project(&self, _x: &mut [f64]) {}
+    /// Whether the adaptive integrator should project `x` now. Projecting changes the
+    /// state, which costs the first-same-as-last derivative; systems whose derivative does
+    /// not depend on the invariant (a quaternion that is normalised where it is used)
+    /// answer true only once the drift is worth correcting. Default: never.
+    fn needs_projection(&self, _x: &[f64]) -> bool {
+        false
+    }
 }
 
 impl OdeSystem for crate::dynamics::Model {
@@ -28,6 +35,10 @@ impl OdeSystem for crate::dynamics::Model {
     }
     fn project(&self, x: &mut [f64]) {
         crate::dynamics::Model::project(self, x);
+    }
+    fn needs_projection(&self, x: &[f64]) -> bool {
+        let n2 = x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9];
+        (n2 - 1.0).abs() > 1e-12
     }
 }
 
@@ -183,10 +194,17 @@ impl DormandPrince {
             }
             self.fsal_valid = true;
         }
+        let mut rejected_before = false;
+        let mut saw_non_finite = false;
         loop {
             let h = self.h.min(self.tol.max_step);
             if h <= f64::EPSILON * t.abs().max(1.0) * 16.0 {
-                return Err(StepError::StepTooSmall { t: *t, h });
+                // A step that shrank because the derivative kept overflowing is reported as that.
+                return Err(if saw_non_finite {
+                    StepError::NonFinite { t: *t }
+                } else {
+                    StepError::StepTooSmall { t: *t, h }
+                });
             }
             for s in 1..7 {
                 for (i, (out, xi)) in self.tmp.iter_mut().zip(x.iter()).enumerate() {
@@ -211,6 +229,8 @@ impl DormandPrince {
                 // Treat as a failed step: shrink hard and retry.
                 self.h = h * 0.1;
                 self.rejected += 1;
+                rejected_before = true;
+                saw_non_finite = true;
                 continue;
             }
             if err <= 1.0 {
@@ -233,23 +253,26 @@ impl DormandPrince {
                 self.h_old = h;
                 x.copy_from_slice(&self.y_new);
                 *t += h;
-                // FSAL: f(t+h, y_new) is k7, unless the projection moved the state.
-                sys.project(x);
-                if x == &self.y_new[..] {
-                    self.k.swap(0, 6);
-                } else {
+                // FSAL: f(t+h, y_new) is k7, unless a projection moves the state.
+                if sys.needs_projection(x) {
+                    sys.project(x);
                     sys.derivative(*t, x, &mut self.k[0]);
-                }
-                let fac = if err == 0.0 {
-                    5.0
                 } else {
-                    (0.9 * f::pow(err, -0.2)).clamp(0.2, 5.0)
+                    self.k.swap(0, 6);
+                }
+                // No growth right after a rejection (Hairer, Nørsett & Wanner II.4).
+                let grow = if rejected_before { 1.0 } else { 5.0 };
+                let fac = if err == 0.0 {
+                    grow
+                } else {
+                    (0.9 * f::pow(err, -0.2)).clamp(0.2, grow)
                 };
                 self.h = h * fac;
                 self.accepted += 1;
                 return Ok(h);
             }
             self.rejected += 1;
+            rejected_before = true;
             self.h = h * (0.9 * f::pow(err, -0.2)).clamp(0.2, 1.0);
         }
     }

@@ -8,7 +8,7 @@ use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
-use crate::check::{is_excluded, ToolData};
+use crate::check::{is_excluded, median_spread, ToolData};
 use crate::math::wrap_deg;
 use crate::scenario::VerificationSpec;
 use crate::sim::{channel, Recorder};
@@ -86,27 +86,12 @@ pub fn channel_figure(
                 vals.push(v);
             }
         }
-        let Some(&reference) = vals.first() else { continue };
-        let mut unwrapped: Vec<f64> = vals
-            .iter()
-            .map(|v| {
-                if wraps {
-                    reference + wrap_deg(v - reference)
-                } else {
-                    *v
-                }
-            })
-            .collect();
-        unwrapped.sort_by(f64::total_cmp);
-        let n = unwrapped.len();
-        let median = if n % 2 == 1 {
-            unwrapped[n / 2]
-        } else {
-            0.5 * (unwrapped[n / 2 - 1] + unwrapped[n / 2])
+        let Some((median, lo, hi)) = median_spread(&mut vals, wraps) else {
+            continue;
         };
         let e = if wraps { wrap_deg(y - median) } else { y - median };
         error.push((t, e));
-        band.push((t, unwrapped[0] - median, unwrapped[n - 1] - median));
+        band.push((t, lo - median, hi - median));
     }
     Some(ChannelFigure {
         channel: name.to_string(),

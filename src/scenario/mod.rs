@@ -169,6 +169,17 @@ impl Scenario {
         let integrator = parse_integrator(top.obj("integrator")?)?;
         let duration = positive(&top, "duration", top.quantity("duration", D::Time)?)?;
         let output_step = positive(&top, "output_step", top.quantity("output_step", D::Time)?)?;
+        let samples = duration / output_step;
+        if samples > crate::sim::MAX_SAMPLES as f64 {
+            return Err(top.err(
+                "output_step",
+                format!(
+                    "{duration} s at {output_step} s is {samples:.0} samples, more than the {} a run records; \
+                     raise output_step",
+                    crate::sim::MAX_SAMPLES
+                ),
+            ));
+        }
         if let IntegratorSpec::Rk4 { step } = integrator {
             let ratio = output_step / step;
             if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
@@ -509,8 +520,10 @@ fn parse_initial(o: Obj, shape: &Ellipsoid) -> Result<InitialConditions> {
             if e.y.abs() > FRAC_PI_2 * (1.0 + 1e-15) {
                 return Err(a.err("pitch", "must be within [-90, 90] deg"));
             }
-            if e.x.abs() > 2.0 * PI || e.z.abs() > 2.0 * PI {
-                return Err(a.err("yaw", "yaw and roll must be within [-360, 360] deg"));
+            for (name, v) in [("yaw", e.x), ("roll", e.z)] {
+                if v.abs() > 2.0 * PI {
+                    return Err(a.err(name, format!("{} deg is outside [-360, 360]", v.to_degrees())));
+                }
             }
             a.finish(&["yaw", "pitch", "roll"])?;
             e

@@ -20,6 +20,13 @@ use crate::error::{Error, Result};
 use crate::integrate::{DormandPrince, Rk4, StepError};
 use crate::scenario::{IntegratorSpec, Scenario};
 
+/// Most samples per channel a simulation records (37 channels × 8 bytes × 1e6 ≈ 300 MB);
+/// scenarios that would need more are refused, and a run that reaches it stops with an error.
+pub const MAX_SAMPLES: usize = 1_000_000;
+
+/// Samples reserved up front (more are allocated as a run goes beyond them).
+const INITIAL_CAPACITY: usize = 65_536;
+
 #[derive(Clone, Debug)]
 enum Stepper {
     Rk4 {
@@ -65,7 +72,10 @@ impl Simulation {
         let mut x = vec![0.0; model.dim()];
         RigidBody::from_initial(&model.planet, &scenario.initial).write(&mut x[..N_RIGID]);
         if !x.iter().all(|v| v.is_finite()) {
-            return Err(Error::Simulation("the initial state is not finite".into()));
+            return Err(Error::Simulation(
+                "the initial state is not finite: check initial (position, velocity, attitude, body_rate) and the planet"
+                    .into(),
+            ));
         }
         let n = x.len();
         let stepper = match scenario.integrator {
@@ -82,7 +92,8 @@ impl Simulation {
                 scratch: x.clone(),
             },
         };
-        let capacity = (scenario.duration / scenario.output_step).ceil() as usize + 2;
+        let planned = (scenario.duration / scenario.output_step).ceil() as usize + 2;
+        let capacity = planned.min(INITIAL_CAPACITY);
         let mut sim = Self {
             scenario,
             model,
@@ -95,7 +106,7 @@ impl Simulation {
             saved_x: Vec::new(),
         };
         sim.saved_x = sim.x.clone();
-        sim.record_current();
+        sim.record_current()?;
         Ok(sim)
     }
 
@@ -179,19 +190,28 @@ impl Simulation {
         }
         self.recorder.clear();
         self.next_output = 0;
-        self.record_current();
+        self.record_current()
+            .expect("an empty recorder has room for one sample");
     }
 
-    /// Advance by one step ([`Simulation::step_size`]).
+    /// Advance by one step ([`Simulation::step_size`]): one RK4 step, or with
+    /// Dormand–Prince to the next multiple of the output step (kept exact: the k-th boundary
+    /// is `k · output_step`, not a running sum).
     ///
     /// # Errors
-    /// [`Error::Simulation`] if the state would stop being finite; nothing changes then.
+    /// [`Error::Simulation`] if the state would stop being finite or the recorder is full;
+    /// nothing changes then.
     pub fn step(&mut self) -> Result<()> {
+        self.atomically(Self::step_once)
+    }
+
+    fn step_once(&mut self) -> Result<()> {
         match &self.stepper {
             Stepper::Rk4 { .. } => self.step_rk4(),
             Stepper::Dopri { .. } => {
-                let target = self.t + self.scenario.output_step;
-                self.advance_dopri(target)
+                let dt = self.scenario.output_step;
+                let k = (self.t / dt + 1e-9).floor() + 1.0;
+                self.advance_dopri(k * dt)
             }
         }
     }
@@ -204,7 +224,7 @@ impl Simulation {
     pub fn step_n(&mut self, n: u64) -> Result<()> {
         self.atomically(|sim| {
             for i in 0..n {
-                sim.step().map_err(|e| match e {
+                sim.step_once().map_err(|e| match e {
                     Error::Simulation(m) if n > 1 => Error::Simulation(format!("step {} of {n}: {m}", i + 1)),
                     other => other,
                 })?;
@@ -233,34 +253,41 @@ impl Simulation {
         result
     }
 
-    /// Advance to time `t_end` (s). With RK4 the simulation stops on the first step time at
-    /// or after `t_end` (within 1e-9 of a step); with Dormand–Prince exactly at `t_end`.
+    /// Advance to time `t_end` (s), all or nothing. With RK4 the simulation stops on the
+    /// first step time at or after `t_end` (within 1e-9 of a step); with Dormand–Prince
+    /// exactly at `t_end`. Asking for the time the simulation is at does nothing.
     ///
     /// # Errors
-    /// [`Error::Simulation`] for a non-finite `t_end`, or as [`Simulation::step`].
+    /// [`Error::Simulation`] for a non-finite `t_end` or one before the current time (go
+    /// back with [`Simulation::reset`]), or as [`Simulation::step`]; a failure undoes the
+    /// whole call.
     pub fn run_until(&mut self, t_end: f64) -> Result<()> {
         if !t_end.is_finite() {
             return Err(Error::Simulation(format!(
                 "run_until: time {t_end} is not finite"
             )));
         }
-        match &self.stepper {
+        let behind = match &self.stepper {
+            Stepper::Rk4 { h, .. } => ((t_end / h) - 1e-9).ceil() < self.steps as f64,
+            Stepper::Dopri { .. } => t_end < self.t,
+        };
+        if behind {
+            return Err(Error::Simulation(format!(
+                "run_until: {t_end} s is before the current time {} s (use reset() to start over)",
+                self.t
+            )));
+        }
+        self.atomically(|sim| match &sim.stepper {
             Stepper::Rk4 { h, .. } => {
-                let h = *h;
-                let target_steps = ((t_end / h) - 1e-9).ceil().max(0.0) as u64;
-                while self.steps < target_steps {
-                    self.step_rk4()?;
+                let target_steps = ((t_end / h) - 1e-9).ceil() as u64;
+                while sim.steps < target_steps {
+                    sim.step_rk4()?;
                 }
                 Ok(())
             }
-            Stepper::Dopri { .. } => {
-                if t_end > self.t {
-                    self.advance_dopri(t_end)
-                } else {
-                    Ok(())
-                }
-            }
-        }
+            Stepper::Dopri { .. } if t_end > sim.t => sim.advance_dopri(t_end),
+            Stepper::Dopri { .. } => Ok(()),
+        })
     }
 
     /// Run to the scenario's duration.
@@ -271,10 +298,19 @@ impl Simulation {
         self.run_until(self.scenario.duration)
     }
 
-    fn record_current(&mut self) {
+    fn record_current(&mut self) -> Result<()> {
         let o = self.model.outputs(self.t, &self.x);
-        self.recorder.push(&o);
+        self.record(&o)
+    }
+
+    /// Record one sample, unless the recorder is full.
+    fn record(&mut self, o: &Outputs) -> Result<()> {
+        if self.recorder.len() >= MAX_SAMPLES {
+            return Err(recorder_full(o.time));
+        }
+        self.recorder.push(o);
         self.next_output += 1;
+        Ok(())
     }
 
     fn step_rk4(&mut self) -> Result<()> {
@@ -293,7 +329,7 @@ impl Simulation {
         self.steps += 1;
         self.t = self.steps as f64 * h;
         if self.steps % every == 0 {
-            self.record_current();
+            self.record_current()?;
         }
         Ok(())
     }
@@ -311,7 +347,6 @@ impl Simulation {
         else {
             unreachable!("advance_dopri on an RK4 simulation");
         };
-        let (recorded, next_output) = (self.recorder.len(), self.next_output);
         loop {
             // Record outputs covered by the integrator's last step, up to the target.
             loop {
@@ -322,31 +357,29 @@ impl Simulation {
                 dp.interpolate(t_out, scratch);
                 self.model.project(scratch);
                 let o = self.model.outputs(t_out, scratch);
+                if self.recorder.len() >= MAX_SAMPLES {
+                    return Err(recorder_full(t_out));
+                }
                 self.recorder.push(&o);
                 self.next_output += 1;
             }
             if *t_int >= target {
                 break;
             }
-            if let Err(e) = dp.step(&self.model, t_int, x_int) {
-                // Undo this call: drop its records and restart the integrator from the
-                // public state, which was never touched.
-                self.recorder.truncate(recorded);
-                self.next_output = next_output;
-                dp.reset();
-                *t_int = self.t;
-                x_int.copy_from_slice(&self.x);
-                let msg = match e {
+            // On failure the caller (`atomically`) restores the simulation and restarts the
+            // integrator from the public state, which this loop never touches.
+            dp.step(&self.model, t_int, x_int).map_err(|e| {
+                let what = match e {
                     StepError::StepTooSmall { t, h } => {
                         format!("at t = {t} s the step size {h:e} s underflowed")
                     }
                     StepError::NonFinite { t } => format!("at t = {t} s the state became non-finite"),
                 };
-                return Err(Error::Simulation(format!(
-                    "Dormand–Prince {msg}; the simulation stays at t = {} s",
+                Error::Simulation(format!(
+                    "Dormand–Prince {what}; the simulation stays at t = {} s",
                     self.t
-                )));
-            }
+                ))
+            })?;
         }
         dp.interpolate(target, scratch);
         self.model.project(scratch);
@@ -354,4 +387,10 @@ impl Simulation {
         self.t = target;
         Ok(())
     }
+}
+
+fn recorder_full(t: f64) -> Error {
+    Error::Simulation(format!(
+        "the recorder is full ({MAX_SAMPLES} samples per channel) at t = {t} s; raise output_step or reset()"
+    ))
 }

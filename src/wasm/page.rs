@@ -71,7 +71,7 @@ impl CaseView {
     /// Simulated duration, s.
     #[wasm_bindgen(getter)]
     pub fn duration(&self) -> f64 {
-        self.sim.time()
+        self.sim.scenario().duration
     }
 
     /// Whether NASA data was given for this case.

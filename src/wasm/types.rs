@@ -56,6 +56,7 @@ export interface InitialSpec {
   altitude: Quantity;
   velocity_ned?: Vec3Q;
   attitude?: { yaw?: Quantity; pitch?: Quantity; roll?: Quantity };
+  /** Body rate relative to `frame`; omitted means zero relative to the Earth (turning with the launch site). */
   body_rate?: { frame: "inertial" | "earth" | "ned"; p?: Quantity; q?: Quantity; r?: Quantity };
 }
 
@@ -149,6 +150,10 @@ export interface ChannelReport {
   rmse_avg: number;
   rmse: Record<string, number>;
   tools: string[];
+  /** Tools whose data does not cover the whole run (the channel fails then). */
+  incomplete: string[];
+  /** Whether aloft is within the tools' diameter without the floor. */
+  within_family: boolean;
   pass: boolean;
 }
 

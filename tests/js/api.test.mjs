@@ -129,6 +129,21 @@ test("a failing call leaves the simulation exactly as it was, and usable", () =>
   sim.free();
 });
 
+test("a run that fails midway is undone entirely; runUntil refuses to go back", () => {
+  const s = caseScenario("03");
+  s.vehicle.aero.coefficients.Cmq = 1e7; // fine for a few steps, then overflows
+  const sim = new Simulation(s);
+  sim.step(2);
+  const [time, csv] = [sim.time, sim.toCsv()];
+  assert.throws(() => sim.runUntil(30), /non-finite/);
+  assert.equal(sim.time, time);
+  assert.equal(sim.toCsv(), csv);
+  assert.throws(() => sim.runUntil(0.01), /before the current time/);
+  sim.step();
+  assert.equal(sim.time, 0.03, "still usable");
+  sim.free();
+});
+
 test("free() closes a simulation clearly; it works with `using`", () => {
   const sim = Simulation.fromCase("01");
   assert.equal(typeof sim[Symbol.dispose], "function");
@@ -173,7 +188,7 @@ test("case helpers and unreadable files", () => {
   assert.equal(toolFromFileName("07", "README.txt"), undefined);
   assert.throws(
     () => verifyCase("01", { "Atmos_01_sim_01.csv": "time,altitudeMsl_ft\n0,1\n0.1,x\n" }),
-    { message: "Atmos_01_sim_01.csv: line 3: field 2 ('altitudeMsl_ft') is not a number: 'x'" },
+    { message: "Atmos_01_sim_01.csv: line 3: field 2 ('altitudeMsl_ft') is not a finite number: 'x'" },
   );
   assert.throws(() => verifyCase("01", { "Atmos_01_sim_01.csv": 5 }), /expected the file's text as a string/);
 });

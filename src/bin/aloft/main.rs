@@ -7,8 +7,8 @@
 //! aloft web-data [--data DIR] --out DIR
 //! ```
 //!
-//! Exit status: 0 when every case that has data passes, 1 when any fails, 2 on bad usage
-//! or unreadable input.
+//! Exit status: 0 when every case that has data passes, 1 when any fails (or a simulation
+//! cannot go on), 2 on bad usage or unreadable input.
 
 mod data;
 
@@ -50,28 +50,70 @@ fn main() -> ExitCode {
             println!("{USAGE}");
             Ok(ExitCode::SUCCESS)
         }
-        Some(other) => Err(format!("unknown command '{other}'")),
-        None => Err("no command given".to_string()),
+        Some(other) => Err(Failure::Usage(format!("unknown command '{other}'"))),
+        None => Err(Failure::Usage("no command given".to_string())),
     };
     match result {
         Ok(code) => code,
-        Err(msg) => {
+        Err(Failure::Usage(msg)) => {
             eprintln!("aloft: {msg}\n\n{USAGE}");
             ExitCode::from(2)
+        }
+        Err(Failure::Input(msg)) => {
+            eprintln!("aloft: {msg}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Run(msg)) => {
+            eprintln!("aloft: {msg}");
+            ExitCode::from(1)
         }
     }
 }
 
+/// Why a command stopped.
+enum Failure {
+    /// Bad arguments (exit 2, with the usage text).
+    Usage(String),
+    /// Input that cannot be read: a file, a scenario, a case id (exit 2).
+    Input(String),
+    /// A simulation that cannot go on (exit 1).
+    Run(String),
+}
+
+impl From<aloft::Error> for Failure {
+    fn from(e: aloft::Error) -> Self {
+        match e {
+            aloft::Error::Simulation(_) => Self::Run(e.to_string()),
+            _ => Self::Input(e.to_string()),
+        }
+    }
+}
+
+/// Prefix a failure's message with the file it concerns.
+fn in_file(file: &str, e: aloft::Error) -> Failure {
+    match Failure::from(e) {
+        Failure::Run(m) => Failure::Run(format!("{file}: {m}")),
+        Failure::Input(m) | Failure::Usage(m) => Failure::Input(format!("{file}: {m}")),
+    }
+}
+
 /// Take the value after a flag.
-fn value<'a>(args: &'a [String], i: &mut usize, flag: &str) -> Result<&'a str, String> {
+fn value<'a>(args: &'a [String], i: &mut usize, flag: &str) -> Result<&'a str, Failure> {
     *i += 1;
     args.get(*i)
         .map(String::as_str)
         .filter(|v| !v.starts_with("--"))
-        .ok_or_else(|| format!("{flag} needs a value"))
+        .ok_or_else(|| Failure::Usage(format!("{flag} needs a value")))
 }
 
-fn verify(args: &[String]) -> Result<ExitCode, String> {
+/// Plain-text errors of the data-folder helpers are input errors.
+impl From<String> for Failure {
+    fn from(msg: String) -> Self {
+        Self::Input(msg)
+    }
+}
+
+fn verify(args: &[String]) -> Result<ExitCode, Failure> {
     let mut data_arg = None;
     let mut ids: Vec<String> = Vec::new();
     let mut json = false;
@@ -81,7 +123,7 @@ fn verify(args: &[String]) -> Result<ExitCode, String> {
             "--data" => data_arg = Some(value(args, &mut i, "--data")?),
             "--case" => ids.push(value(args, &mut i, "--case")?.to_string()),
             "--json" => json = true,
-            other => return Err(format!("verify: unknown argument '{other}'")),
+            other => return Err(Failure::Usage(format!("verify: unknown argument '{other}'"))),
         }
         i += 1;
     }
@@ -89,23 +131,21 @@ fn verify(args: &[String]) -> Result<ExitCode, String> {
         ids = check::case_ids().into_iter().map(String::from).collect();
     }
     // Validate every id before running anything.
-    let mut scenarios = Vec::new();
+    let mut folders = Vec::new();
     for id in &ids {
-        scenarios.push(check::case_scenario(id).map_err(|e| e.to_string())?);
+        let scenario = check::case_scenario(id)?;
+        let spec = scenario
+            .verification
+            .ok_or_else(|| Failure::Input(format!("case {id} has no verification section")))?;
+        folders.push(spec.folder);
     }
     let dir = data::data_dir(data_arg);
     data::check_data_dir(&dir)?;
     let start = Instant::now();
     let mut cases = Vec::new();
-    for (id, scenario) in ids.iter().zip(&scenarios) {
-        let folder = &scenario
-            .verification
-            .as_ref()
-            .ok_or_else(|| format!("case {id} has no verification section"))?
-            .folder;
+    for (id, folder) in ids.iter().zip(&folders) {
         let files = data::case_files(&dir, id, folder)?;
-        let report = check::verify_case(id, &files).map_err(|e| e.to_string())?;
-        cases.push(report);
+        cases.push(check::verify_case(id, &files)?);
     }
     let report = Report { cases };
     let seconds = start.elapsed().as_secs_f64();
@@ -121,29 +161,31 @@ fn verify(args: &[String]) -> Result<ExitCode, String> {
     })
 }
 
-fn run(args: &[String]) -> Result<ExitCode, String> {
+fn run(args: &[String]) -> Result<ExitCode, Failure> {
     let mut file = None;
     let mut csv = None;
     let mut i = 0;
     while i < args.len() {
         match args[i].as_str() {
             "--csv" => csv = Some(value(args, &mut i, "--csv")?),
-            other if other.starts_with("--") => return Err(format!("run: unknown argument '{other}'")),
+            other if other.starts_with("--") => {
+                return Err(Failure::Usage(format!("run: unknown argument '{other}'")))
+            }
             other if file.is_none() => file = Some(other),
-            other => return Err(format!("run: unexpected argument '{other}'")),
+            other => return Err(Failure::Usage(format!("run: unexpected argument '{other}'"))),
         }
         i += 1;
     }
-    let file = file.ok_or("run: no scenario file given")?;
-    let text = std::fs::read_to_string(file).map_err(|e| format!("{file}: {e}"))?;
-    let mut sim = Simulation::from_json(&text).map_err(|e| format!("{file}: {e}"))?;
+    let file = file.ok_or_else(|| Failure::Usage("run: no scenario file given".into()))?;
+    let text = std::fs::read_to_string(file).map_err(|e| Failure::Input(format!("{file}: {e}")))?;
+    let mut sim = Simulation::from_json(&text).map_err(|e| in_file(file, e))?;
     let start = Instant::now();
-    sim.run().map_err(|e| format!("{file}: {e}"))?;
+    sim.run().map_err(|e| in_file(file, e))?;
     let elapsed = start.elapsed().as_secs_f64();
     let out = sim.recorder().to_csv();
     match csv {
         Some(path) => {
-            std::fs::write(path, out).map_err(|e| format!("{path}: {e}"))?;
+            std::fs::write(path, out).map_err(|e| Failure::Input(format!("{path}: {e}")))?;
             eprintln!(
                 "aloft: {} ran to t = {} s in {elapsed:.3} s; {} samples written to {path}",
                 sim.scenario().name,
@@ -156,7 +198,7 @@ fn run(args: &[String]) -> Result<ExitCode, String> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn web_data(args: &[String]) -> Result<ExitCode, String> {
+fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
     let mut data_arg = None;
     let mut out = None;
     let mut i = 0;
@@ -164,38 +206,41 @@ fn web_data(args: &[String]) -> Result<ExitCode, String> {
         match args[i].as_str() {
             "--data" => data_arg = Some(value(args, &mut i, "--data")?),
             "--out" => out = Some(value(args, &mut i, "--out")?),
-            other => return Err(format!("web-data: unknown argument '{other}'")),
+            other => return Err(Failure::Usage(format!("web-data: unknown argument '{other}'"))),
         }
         i += 1;
     }
-    let out = std::path::PathBuf::from(out.ok_or("web-data: --out DIR is required")?);
+    let out = std::path::PathBuf::from(
+        out.ok_or_else(|| Failure::Usage("web-data: --out DIR is required".into()))?,
+    );
     let dir = data::data_dir(data_arg);
     data::check_data_dir(&dir)?;
     let mut index = serde_json::Map::new();
     let mut total = 0usize;
     for id in check::case_ids() {
-        let scenario = check::case_scenario(id).map_err(|e| e.to_string())?;
+        let scenario = check::case_scenario(id)?;
         let spec = scenario
             .verification
             .clone()
-            .ok_or_else(|| format!("case {id} has no verification section"))?;
+            .ok_or_else(|| Failure::Input(format!("case {id} has no verification section")))?;
         let files = data::case_files(&dir, id, &spec.folder)?;
         let case_dir = out.join(id);
         std::fs::create_dir_all(&case_dir).map_err(|e| format!("{}: {e}", case_dir.display()))?;
-        let mut sim = Simulation::new(scenario.clone()).map_err(|e| e.to_string())?;
-        sim.run().map_err(|e| e.to_string())?;
+        let name = scenario.name.clone();
+        let mut sim = Simulation::new(scenario)?;
+        sim.run()?;
         let grid = sim.recorder().time();
         let mut names = Vec::new();
-        for (name, text) in &files {
-            let compact = check::compact_csv(name, text, &spec.channels, grid).map_err(|e| e.to_string())?;
-            let path = case_dir.join(name);
+        for (file, text) in &files {
+            let compact = check::compact_csv(file, text, &spec.channels, grid)?;
+            let path = case_dir.join(file);
             total += compact.len();
             std::fs::write(&path, compact).map_err(|e| format!("{}: {e}", path.display()))?;
-            names.push(serde_json::Value::String(name.clone()));
+            names.push(serde_json::Value::String(file.clone()));
         }
         index.insert(
             id.to_string(),
-            serde_json::json!({ "name": scenario.name, "folder": spec.folder, "files": names }),
+            serde_json::json!({ "name": name, "folder": spec.folder, "files": names }),
         );
     }
     let path = out.join("index.json");
