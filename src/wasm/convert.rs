@@ -86,3 +86,16 @@ pub fn files(v: &JsValue) -> Result<Vec<(String, String)>, JsError> {
     out.sort();
     Ok(out)
 }
+
+/// A string argument, or an `Error` naming the argument when JS passed something else
+/// (wasm-bindgen's own `&str` conversion would trap on a number).
+pub fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {
+    v.as_string().ok_or_else(|| {
+        let kind = if v.is_null() {
+            "null".to_string()
+        } else {
+            v.js_typeof().as_string().unwrap_or_default()
+        };
+        JsError::new(&format!("{what} must be a string, got {kind}"))
+    })
+}

@@ -6,7 +6,7 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use super::convert::{files, to_js};
+use super::convert::{files, string_arg, to_js};
 use super::{js_error, now_ms};
 use crate::check::{self, CaseReport, ToolData};
 use crate::plot::{channel_figure, draw_channel, draw_track, ground_track, Style};
@@ -27,12 +27,13 @@ impl CaseView {
     /// Run case `id` and verify it against `files` (`{ fileName: csvText }`; may be empty).
     #[wasm_bindgen(constructor)]
     pub fn new(
-        id: &str,
+        #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
         #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
     ) -> Result<CaseView, JsError> {
+        let id = string_arg(&id, "CaseView: id")?;
         let files = files(&tool_files)?;
-        let scenario = check::case_scenario(id).map_err(js_error)?;
-        let tools = check::parse_tools(id, &files).map_err(js_error)?;
+        let scenario = check::case_scenario(&id).map_err(js_error)?;
+        let tools = check::parse_tools(&id, &files).map_err(js_error)?;
         let t0 = now_ms();
         let mut sim = Simulation::new(scenario).map_err(js_error)?;
         sim.run().map_err(js_error)?;
@@ -83,16 +84,22 @@ impl CaseView {
     /// Draw one channel (value and error against the NASA median) on `canvas`, whose
     /// `width`/`height` are in device pixels; `scale` is device pixels per CSS pixel.
     #[wasm_bindgen(js_name = drawChannel)]
-    pub fn draw_channel(&self, canvas: HtmlCanvasElement, channel: &str, scale: f64) -> Result<(), JsError> {
+    pub fn draw_channel(
+        &self,
+        canvas: HtmlCanvasElement,
+        #[wasm_bindgen(unchecked_param_type = "ChannelName")] channel: JsValue,
+        scale: f64,
+    ) -> Result<(), JsError> {
+        let channel = string_arg(&channel, "drawChannel: channel")?;
         let fig = channel_figure(
             self.recorder(),
             &self.tools,
-            channel,
+            &channel,
             self.sim.scenario().verification.as_ref(),
         )
         .ok_or_else(|| JsError::new(&format!("unknown channel '{channel}'")))?;
         let area = backend(canvas)?.into_drawing_area();
-        draw_channel(&area, &fig, &Style { scale }).map_err(|e| JsError::new(&e))?;
+        draw_channel(&area, &fig, &style(scale)?).map_err(|e| JsError::new(&e))?;
         area.present().map_err(|e| JsError::new(&format!("{e:?}")))
     }
 
@@ -101,7 +108,7 @@ impl CaseView {
     pub fn draw_track(&self, canvas: HtmlCanvasElement, scale: f64) -> Result<(), JsError> {
         let fig = ground_track(self.recorder(), &self.tools).ok_or_else(|| JsError::new("no track"))?;
         let area = backend(canvas)?.into_drawing_area();
-        draw_track(&area, &fig, &Style { scale }).map_err(|e| JsError::new(&e))?;
+        draw_track(&area, &fig, &style(scale)?).map_err(|e| JsError::new(&e))?;
         area.present().map_err(|e| JsError::new(&format!("{e:?}")))
     }
 }
@@ -109,6 +116,16 @@ impl CaseView {
 impl CaseView {
     fn recorder(&self) -> &Recorder {
         self.sim.recorder()
+    }
+}
+
+fn style(scale: f64) -> Result<Style, JsError> {
+    if scale.is_finite() && scale > 0.0 {
+        Ok(Style { scale })
+    } else {
+        Err(JsError::new(&format!(
+            "scale must be a positive number of device pixels per CSS pixel, got {scale}"
+        )))
     }
 }
 

@@ -4,7 +4,7 @@ use js_sys::Float64Array;
 use serde::Serialize;
 use wasm_bindgen::prelude::*;
 
-use super::convert::{to_js, to_json};
+use super::convert::{string_arg, to_js, to_json};
 use super::js_error;
 use crate::dynamics::Outputs;
 use crate::scenario::Scenario;
@@ -130,9 +130,12 @@ impl JsSimulation {
 
     /// Start one of the built-in NESC check-cases by NASA's id ("01" ... "10").
     #[wasm_bindgen(js_name = fromCase)]
-    pub fn from_case(id: &str) -> Result<JsSimulation, JsError> {
+    pub fn from_case(
+        #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
+    ) -> Result<JsSimulation, JsError> {
+        let id = string_arg(&id, "fromCase: id")?;
         Ok(Self {
-            inner: Simulation::from_case(id).map_err(js_error)?,
+            inner: Simulation::from_case(&id).map_err(js_error)?,
         })
     }
 
@@ -210,11 +213,12 @@ impl JsSimulation {
     /// A copy of one channel's time history.
     pub fn channel(
         &self,
-        #[wasm_bindgen(unchecked_param_type = "ChannelName")] name: &str,
+        #[wasm_bindgen(unchecked_param_type = "ChannelName")] name: JsValue,
     ) -> Result<Float64Array, JsError> {
+        let name = string_arg(&name, "channel: name")?;
         self.inner
             .recorder()
-            .channel(name)
+            .channel(&name)
             .map(Float64Array::from)
             .ok_or_else(|| JsError::new(&format!("unknown channel '{name}' (see channelNames())")))
     }

@@ -3,7 +3,7 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::convert::{files, to_js, to_json};
+use super::convert::{files, string_arg, to_js, to_json};
 use super::js_error;
 use crate::check::{self, Report};
 
@@ -15,16 +15,20 @@ pub fn case_ids() -> Vec<String> {
 
 /// The definition of a check-case, as a scenario object (the file in check_cases/).
 #[wasm_bindgen(js_name = caseScenario, unchecked_return_type = "Scenario")]
-pub fn case_scenario(id: &str) -> Result<JsValue, JsError> {
-    let text = check::case_json(id).map_err(js_error)?;
+pub fn case_scenario(
+    #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
+) -> Result<JsValue, JsError> {
+    let id = string_arg(&id, "caseScenario: id")?;
+    let text = check::case_json(&id).map_err(js_error)?;
     let v: serde_json::Value = serde_json::from_str(text).map_err(js_error)?;
     to_js(&v)
 }
 
 /// NASA's folder name of a check-case under `Atmospheric_checkcases/`.
 #[wasm_bindgen(js_name = caseFolder)]
-pub fn case_folder(id: &str) -> Result<String, JsError> {
-    let s = check::case_scenario(id).map_err(js_error)?;
+pub fn case_folder(#[wasm_bindgen(unchecked_param_type = "string")] id: JsValue) -> Result<String, JsError> {
+    let id = string_arg(&id, "caseFolder: id")?;
+    let s = check::case_scenario(&id).map_err(js_error)?;
     s.verification
         .map(|v| v.folder)
         .ok_or_else(|| JsError::new(&format!("case {id} has no verification section")))
@@ -33,8 +37,13 @@ pub fn case_folder(id: &str) -> Result<String, JsError> {
 /// Whether `fileName` is one of case `id`'s NASA files (`Atmos_<id>_sim_<nn>.csv`); returns
 /// the tool number, or `undefined`.
 #[wasm_bindgen(js_name = toolFromFileName)]
-pub fn tool_from_file_name(id: &str, file_name: &str) -> Option<String> {
-    check::tool_from_file_name(id, file_name)
+pub fn tool_from_file_name(
+    #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "string")] file_name: JsValue,
+) -> Result<Option<String>, JsError> {
+    let id = string_arg(&id, "toolFromFileName: id")?;
+    let file_name = string_arg(&file_name, "toolFromFileName: fileName")?;
+    Ok(check::tool_from_file_name(&id, &file_name))
 }
 
 /// Run check-case `id` and compare it with NASA's files, passed as text. Without files
@@ -42,11 +51,12 @@ pub fn tool_from_file_name(id: &str, file_name: &str) -> Option<String> {
 /// file, naming the file and line.
 #[wasm_bindgen(js_name = verifyCase, unchecked_return_type = "CaseReport")]
 pub fn verify_case(
-    id: &str,
+    #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
     #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
 ) -> Result<JsValue, JsError> {
+    let id = string_arg(&id, "verifyCase: id")?;
     let files = files(&tool_files)?;
-    let report = check::verify_case(id, &files).map_err(js_error)?;
+    let report = check::verify_case(&id, &files).map_err(js_error)?;
     to_js(&report)
 }
 

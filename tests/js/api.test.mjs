@@ -182,6 +182,20 @@ test("verification from JS gives the same report and numbers as the native `alof
   assert.ok(cases.filter((c) => c.status === "pass").length === 8);
 });
 
+test("arguments of the wrong type throw a clear Error and leave the module usable", () => {
+  assert.throws(() => Simulation.fromCase(5), { message: "fromCase: id must be a string, got number" });
+  assert.throws(() => Simulation.fromCase(undefined), { message: "fromCase: id must be a string, got undefined" });
+  assert.throws(() => verifyCase(1, {}), { message: "verifyCase: id must be a string, got number" });
+  assert.throws(() => caseScenario(null), { message: "caseScenario: id must be a string, got null" });
+  assert.throws(() => toolFromFileName("01", 7), /fileName must be a string/);
+  const sim = Simulation.fromCase("01");
+  assert.throws(() => sim.channel(123), { message: "channel: name must be a string, got number" });
+  assert.throws(() => formatReport({ cases: [{}] }), /report: missing field `id`/);
+  sim.step(10);
+  assert.equal(sim.time, 0.1, "the wasm instance is intact after every refusal");
+  sim.free();
+});
+
 test("case helpers and unreadable files", () => {
   assert.equal(caseFolder("07"), "Atmos_07_DroppedSphereSteadyWind");
   assert.equal(toolFromFileName("07", "Atmos_07_sim_05.csv"), "05");
