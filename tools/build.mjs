@@ -2,14 +2,20 @@
 // compact, gitignored copy of NASA's data (www/data/). Prints where to open the page.
 //   node tools/build.mjs [--data DIR]      (default: $ALOFT_NESC_DATA, else ../shared/nesc)
 import { execFileSync } from "node:child_process";
-import { existsSync } from "node:fs";
+import { existsSync, rmSync } from "node:fs";
 import { fileURLToPath } from "node:url";
 import path from "node:path";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "..");
 const args = process.argv.slice(2);
 const dataAt = args.indexOf("--data");
-const data = dataAt >= 0 ? args[dataAt + 1] : process.env.ALOFT_NESC_DATA ?? "../shared/nesc";
+if ((dataAt >= 0 && !args[dataAt + 1]) || args.length !== (dataAt >= 0 ? 2 : 0)) {
+  console.error("usage: node tools/build.mjs [--data DIR]");
+  process.exit(2);
+}
+// --data and $ALOFT_NESC_DATA are relative to where the command runs; the default to the project.
+const given = dataAt >= 0 ? args[dataAt + 1] : process.env.ALOFT_NESC_DATA;
+const data = given ? path.resolve(given) : path.resolve(root, "../shared/nesc");
 
 function run(cmd, cmdArgs) {
   console.log(`$ ${cmd} ${cmdArgs.join(" ")}`);
@@ -21,7 +27,8 @@ function run(cmd, cmdArgs) {
 run("wasm-pack", ["build", "--release", "--target", "nodejs", "--out-dir", "pkg"]);
 run("wasm-pack", ["build", "--release", "--target", "web", "--out-dir", "www/pkg", "--no-pack", "--", "--features", "web"]);
 
-if (existsSync(path.resolve(root, data, "Atmospheric_checkcases"))) {
+rmSync(path.join(root, "www/data"), { recursive: true, force: true });
+if (existsSync(path.join(data, "Atmospheric_checkcases"))) {
   run("cargo", ["run", "--quiet", "--release", "--bin", "aloft", "--", "web-data", "--data", data, "--out", "www/data"]);
 } else {
   console.warn(`no NASA data at ${data}: the page will show aloft's curves only (pass --data DIR or set ALOFT_NESC_DATA)`);

@@ -23,8 +23,9 @@ export function serve(port = 0, host = "127.0.0.1") {
   const server = createServer(async (req, res) => {
     try {
       const url = new URL(req.url, "http://localhost");
-      let file = path.normalize(path.join(root, decodeURIComponent(url.pathname)));
-      if (!file.startsWith(root)) {
+      let file = path.resolve(root, "." + decodeURIComponent(url.pathname));
+      const inside = path.relative(root, file);
+      if (inside.startsWith("..") || path.isAbsolute(inside)) {
         res.writeHead(403).end("forbidden");
         return;
       }

@@ -26,7 +26,9 @@ function fmt(x) {
 
 let aloft = null; // the wasm module
 let index = { cases: {} }; // data/index.json: which NASA files the page has
+let haveIndex = false; // whether the page was built with NASA data at all
 let view = null; // the CaseView on screen
+let shown = null; // the id of the case on screen
 let generation = 0; // bumps on every case switch, so stale loads are dropped
 
 async function loadIndex() {
@@ -86,13 +88,20 @@ function renderSummary(report) {
 function draw() {
   if (!view) return;
   const scale = window.devicePixelRatio || 1;
+  const tools = view.hasData ? "and each NASA tool" : "only (no NASA data)";
   for (const canvas of document.querySelectorAll("canvas")) {
     const w = Math.max(1, Math.round(canvas.clientWidth * scale));
     const h = Math.max(1, Math.round(canvas.clientHeight * scale));
     if (canvas.width !== w) canvas.width = w;
     if (canvas.height !== h) canvas.height = h;
-    if (canvas.dataset.track !== undefined) view.drawTrack(canvas, scale);
-    else view.drawChannel(canvas, canvas.dataset.channel, scale);
+    if (canvas.dataset.track !== undefined) {
+      view.drawTrack(canvas, scale);
+      canvas.setAttribute("aria-label", `Ground track, latitude against longitude: aloft ${tools}`);
+    } else {
+      view.drawChannel(canvas, canvas.dataset.channel, scale);
+      canvas.setAttribute("aria-label", `${canvas.dataset.channel} against time, aloft ${tools}, ` +
+        "with aloft's error against the NASA median below; figures in the verification table");
+    }
   }
 }
 
@@ -107,6 +116,7 @@ async function show(id) {
     const next = new aloft.CaseView(id, files);
     view?.free();
     view = next;
+    shown = id;
     const report = view.report();
     $("#case-title").textContent = `Case ${id}: ${scenario.name}`;
     $("#case-description").textContent = scenario.description ?? "";
@@ -123,15 +133,25 @@ async function show(id) {
       setStatus("ready", `Case ${id} ${verdict} on ${report.channels.filter((c) => c.pass).length}` +
         `/${report.channels.length} channels against NASA sims ${report.tools.join(", ")}`);
     } else {
-      note.textContent = "No NASA data for this case in the data folder: the plots show aloft's curves only. " +
-        "(Cases 03 and 08 are left out of this copy of NASA's data on purpose.)";
+      note.textContent = haveIndex
+        ? "No NASA data for this case in the data folder: the plots show aloft's curves only."
+        : "This page was built without NASA data (data/index.json is missing): the plots show aloft's curves only. " +
+          "Build it with the data folder (npm run build -- --data DIR).";
       note.hidden = false;
       setStatus("ready", `Case ${id}: no NASA data, aloft only`);
     }
-    location.hash = `case=${id}`;
+    history.replaceState(null, "", `#case=${id}`);
   } catch (e) {
-    if (mine === generation) showError(`Case ${id}: ${e.message ?? e}`);
+    if (mine !== generation) return;
+    // Keep the case that is on screen, and say so.
+    if (shown) select.value = shown;
+    showError(`Case ${id}: ${e.message ?? e}` + (shown ? ` (still showing case ${shown})` : ""));
   }
+}
+
+function caseFromHash() {
+  const id = /case=([0-9a-z]+)/.exec(location.hash)?.[1];
+  return aloft.caseIds().includes(id) ? id : null;
 }
 
 let resizeTimer = 0;
@@ -161,11 +181,9 @@ async function main() {
     return;
   }
   const loaded = await loadIndex();
-  if (loaded) index = loaded;
-  else {
-    const note = $("#data-note");
-    note.textContent = "This page was built without NASA data (data/index.json is missing): aloft's curves only.";
-    note.hidden = false;
+  if (loaded) {
+    index = loaded;
+    haveIndex = true;
   }
   for (const id of aloft.caseIds()) {
     const option = document.createElement("option");
@@ -176,9 +194,15 @@ async function main() {
   }
   select.disabled = false;
   select.addEventListener("change", () => show(select.value));
-  const fromHash = /case=([0-9a-z]+)/.exec(location.hash)?.[1];
-  select.value = aloft.caseIds().includes(fromHash) ? fromHash : "01";
+  window.addEventListener("hashchange", () => {
+    const id = caseFromHash();
+    if (id && id !== shown) {
+      select.value = id;
+      show(id);
+    }
+  });
+  select.value = caseFromHash() ?? "01";
   await show(select.value);
 }
 
-main();
+main().catch((e) => showError(`The page failed: ${e.message ?? e}`));

@@ -8,11 +8,13 @@ import { caseFolder, toolFromFileName } from "../../pkg/aloft.js";
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
 
 /**
- * The NASA data folder: `explicit`, else $ALOFT_NESC_DATA, else ../shared/nesc (relative to
- * the project root). Throws, saying where it looked, when it holds no Atmospheric_checkcases/.
+ * The NASA data folder: `explicit`, else $ALOFT_NESC_DATA (both relative to the working
+ * directory), else ../shared/nesc relative to the project root. Throws, saying where it
+ * looked, when it holds no Atmospheric_checkcases/.
  */
 export function dataDir(explicit) {
-  const dir = path.resolve(root, explicit ?? process.env.ALOFT_NESC_DATA ?? "../shared/nesc");
+  const given = explicit ?? process.env.ALOFT_NESC_DATA;
+  const dir = given ? path.resolve(given) : path.resolve(root, "../shared/nesc");
   const cases = path.join(dir, "Atmospheric_checkcases");
   if (!existsSync(cases)) {
     throw new Error(

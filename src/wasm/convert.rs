@@ -6,9 +6,17 @@ use wasm_bindgen::{JsCast, JsError, JsValue};
 
 use crate::error::Error;
 
+/// Deepest nesting [`to_json`] follows: far beyond any scenario or report, and shallow
+/// enough that a cyclic object is refused long before the stack runs out.
+const MAX_DEPTH: usize = 64;
+
 /// A JS value (a scenario object, say) as JSON, refusing what JSON cannot hold with an
 /// error that names the field: `initial.altitude: number is not finite (NaN)`.
 pub fn to_json(v: &JsValue, path: &str) -> Result<Value, Error> {
+    to_json_at(v, path, 0)
+}
+
+fn to_json_at(v: &JsValue, path: &str, depth: usize) -> Result<Value, Error> {
     let here = || {
         if path.is_empty() {
             "(top level)".to_string()
@@ -16,6 +24,12 @@ pub fn to_json(v: &JsValue, path: &str) -> Result<Value, Error> {
             path.to_string()
         }
     };
+    if depth > MAX_DEPTH {
+        return Err(Error::scenario(
+            here(),
+            format!("nested more than {MAX_DEPTH} levels deep (is the object cyclic?)"),
+        ));
+    }
     if v.is_null() || v.is_undefined() {
         return Ok(Value::Null);
     }
@@ -35,7 +49,7 @@ pub fn to_json(v: &JsValue, path: &str) -> Result<Value, Error> {
         return arr
             .iter()
             .enumerate()
-            .map(|(i, item)| to_json(&item, &format!("{path}[{i}]")))
+            .map(|(i, item)| to_json_at(&item, &format!("{path}[{i}]"), depth + 1))
             .collect::<Result<Vec<_>, _>>()
             .map(Value::Array);
     }
@@ -49,7 +63,7 @@ pub fn to_json(v: &JsValue, path: &str) -> Result<Value, Error> {
             } else {
                 format!("{path}.{key}")
             };
-            map.insert(key, to_json(&pair.get(1), &child)?);
+            map.insert(key, to_json_at(&pair.get(1), &child, depth + 1)?);
         }
         return Ok(Value::Object(map));
     }
@@ -65,18 +79,32 @@ pub fn to_js<T: Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
         .map_err(|e| JsError::new(&format!("internal: cannot convert to JS: {e}")))
 }
 
-/// `{ "file name": "CSV text", ... }` as (name, text) pairs, sorted by name.
-pub fn files(v: &JsValue) -> Result<Vec<(String, String)>, JsError> {
+/// Case `id`'s NASA files, `{ "Atmos_<id>_sim_<nn>.csv": "CSV text", ... }`, as
+/// (name, text) pairs sorted by name. Anything else (a `Map`, an array, a name that is not
+/// one of this case's NASA files) is an error, so a typo never passes as "no data".
+pub fn files(v: &JsValue, id: &str) -> Result<Vec<(String, String)>, JsError> {
     if v.is_null() || v.is_undefined() {
         return Ok(Vec::new());
     }
-    if !v.is_object() || js_sys::Array::is_array(v) {
-        return Err(JsError::new("files: expected an object of { fileName: csvText }"));
+    let plain = v.is_object() && !js_sys::Array::is_array(v) && {
+        let proto: JsValue = js_sys::Object::get_prototype_of(v).into();
+        let object_proto: JsValue = js_sys::Object::get_prototype_of(&js_sys::Object::new()).into();
+        proto.is_null() || proto == object_proto
+    };
+    if !plain {
+        return Err(JsError::new(
+            "files: expected a plain object of { fileName: csvText }",
+        ));
     }
     let mut out = Vec::new();
     for entry in js_sys::Object::entries(v.unchecked_ref()).iter() {
         let pair: js_sys::Array = entry.unchecked_into();
         let name = pair.get(0).as_string().unwrap_or_default();
+        if crate::check::tool_from_file_name(id, &name).is_none() {
+            return Err(JsError::new(&format!(
+                "files: '{name}' is not one of case {id}'s NASA files (Atmos_{id}_sim_<nn>.csv)"
+            )));
+        }
         let text = pair
             .get(1)
             .as_string()

@@ -31,7 +31,7 @@ impl CaseView {
         #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
     ) -> Result<CaseView, JsError> {
         let id = string_arg(&id, "CaseView: id")?;
-        let files = files(&tool_files)?;
+        let files = files(&tool_files, &id)?;
         let scenario = check::case_scenario(&id).map_err(js_error)?;
         let tools = check::parse_tools(&id, &files).map_err(js_error)?;
         let t0 = now_ms();

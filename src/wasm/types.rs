@@ -4,6 +4,7 @@ use wasm_bindgen::prelude::*;
 
 #[wasm_bindgen(typescript_custom_section)]
 const TYPES: &'static str = r#"
+/// <reference lib="esnext.disposable" />
 /** A number in SI units (m, s, kg, m², kg·m², rad, rad/s, m/s), or a string with its unit: "30000 ft", "90 deg". */
 export type Quantity = number | string;
 /** Three quantities, for example a velocity in NED components. */

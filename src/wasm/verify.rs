@@ -55,7 +55,7 @@ pub fn verify_case(
     #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
 ) -> Result<JsValue, JsError> {
     let id = string_arg(&id, "verifyCase: id")?;
-    let files = files(&tool_files)?;
+    let files = files(&tool_files, &id)?;
     let report = check::verify_case(&id, &files).map_err(js_error)?;
     to_js(&report)
 }

@@ -148,8 +148,8 @@ test("free() closes a simulation clearly; it works with `using`", () => {
   const sim = Simulation.fromCase("01");
   assert.equal(typeof sim[Symbol.dispose], "function");
   sim.free();
-  assert.throws(() => sim.time);
-  assert.throws(() => sim.step());
+  assert.throws(() => sim.time, /null pointer passed to rust/);
+  assert.throws(() => sim.step(), /null pointer passed to rust/);
 });
 
 test("results are bit-identical to native (golden digests)", () => {
@@ -178,8 +178,11 @@ test("verification from JS gives the same report and numbers as the native `alof
   });
   // Identical but for the run time the CLI adds to its summary line.
   assert.equal(table.trimEnd(), nativeTable.trimEnd().replace(/ \(\d+\.\d+ s\)$/, ""));
-  assert.equal(cases.find((c) => c.id === "03").status, "no-data");
-  assert.ok(cases.filter((c) => c.status === "pass").length === 8);
+  // Every case with data passes; the others report no-data.
+  for (const c of cases) {
+    const has = Object.keys(caseFiles(dir, c.id)).length > 0;
+    assert.equal(c.status, has ? "pass" : "no-data", `case ${c.id}`);
+  }
 });
 
 test("arguments of the wrong type throw a clear Error and leave the module usable", () => {
@@ -193,6 +196,21 @@ test("arguments of the wrong type throw a clear Error and leave the module usabl
   assert.throws(() => formatReport({ cases: [{}] }), /report: missing field `id`/);
   sim.step(10);
   assert.equal(sim.time, 0.1, "the wasm instance is intact after every refusal");
+  sim.free();
+});
+
+test("cyclic or absurdly nested objects and wrong file maps are refused, not fatal", () => {
+  const s = caseScenario("01");
+  s.vehicle.self = s;
+  assert.throws(() => new Simulation(s), /nested more than 64 levels deep \(is the object cyclic\?\)/);
+  let deep = {};
+  for (let i = 0; i < 20000; i++) deep = { x: deep };
+  assert.throws(() => formatReport(deep), /nested more than 64 levels/);
+  assert.throws(() => verifyCase("01", new Map([["Atmos_01_sim_01.csv", "time\n0\n"]])), /plain object/);
+  assert.throws(() => verifyCase("01", { "atmos_01_sim_01.csv": "time\n0\n" }), /'atmos_01_sim_01.csv' is not one of case 01's NASA files/);
+  const sim = Simulation.fromCase("01");
+  sim.step();
+  assert.equal(sim.time, 0.01, "the module still works");
   sim.free();
 });
 

@@ -3,7 +3,7 @@
 // and checks what a user sees. Saves a screenshot to artifacts/.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { existsSync, mkdirSync } from "node:fs";
+import { existsSync, mkdirSync, readFileSync } from "node:fs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -12,7 +12,10 @@ import { serve } from "../../tools/serve.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
 const executablePath = process.env.CHROMIUM ?? "/usr/bin/chromium";
-const WITH_DATA = ["01", "02", "04", "05", "06", "07", "09", "10"];
+// The cases the page has NASA data for, from the data copy it was built with.
+const WITH_DATA = Object.entries(JSON.parse(readFileSync(path.join(root, "www/data/index.json"), "utf8")).cases)
+  .filter(([, c]) => c.files.length > 0)
+  .map(([id]) => id);
 
 let server;
 let browser;
@@ -109,12 +112,35 @@ test("switching cases quickly shows the last one picked", async () => {
   const { page, errors } = await open();
   await page.goto(base);
   await settled(page);
+  // Hold the data of the earlier picks back until the last pick has been drawn, so an earlier
+  // load always finishes after the last one: the page must drop it.
+  let release;
+  const held = new Promise((r) => (release = r));
+  await page.route(/\/data\/(02|04|07)\//, async (route) => {
+    await held;
+    await route.continue();
+  });
   for (const id of ["02", "04", "07", "10"]) await page.selectOption("#case", id);
   await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 10:"));
   assert.equal((await settled(page)).status, "ready");
-  await page.waitForTimeout(500);
+  release();
+  // Let the held loads arrive and be dropped.
+  await page.waitForLoadState("networkidle");
   assert.match(await page.textContent("#case-title"), /^Case 10:/, "a slower earlier load must not win");
+  assert.match(await page.textContent("#status"), /^Case 10 /);
+  assert.equal(await page.inputValue("#case"), "10");
   assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("a page built without NASA data says so and draws aloft's curves", async () => {
+  const { page } = await open();
+  await page.route("**/data/index.json", (route) => route.fulfill({ status: 404, body: "not found" }));
+  await page.goto(`${base}#case=09`);
+  assert.equal((await settled(page)).status, "ready");
+  assert.match(await page.textContent("#data-note"), /built without NASA data/);
+  assert.equal(await page.$$eval("#summary-table tbody tr", (r) => r.length), 0);
+  for (const c of await canvasStats(page)) assert.ok(c.ink > 0.02 && c.red > 50, `${c.name}`);
   await page.close();
 });
 

@@ -2,6 +2,9 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import { execFileSync, spawnSync } from "node:child_process";
+
+import { caseIds } from "../../pkg/aloft.js";
+import { caseFiles, dataDir } from "../../examples/node/nasa.mjs";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
@@ -16,7 +19,9 @@ test("the Node example verifies every case in wasm and prints the CLI's table", 
     encoding: "utf8",
   });
   assert.equal(withoutTime(example.stdout), withoutTime(native));
-  assert.match(example.stdout, /VERIFIED: 10 cases: 8 pass, 0 fail, 2 no data; 288\/288 channels pass/);
+  const withData = caseIds().filter((id) => Object.keys(caseFiles(dataDir(), id)).length > 0).length;
+  const noData = caseIds().length - withData;
+  assert.match(example.stdout, new RegExp(`VERIFIED: ${caseIds().length} cases: ${withData} pass, 0 fail, ${noData} no data`));
 });
 
 test("the Node example exits 2 with a clear message for a missing data folder", () => {

@@ -13,7 +13,7 @@ const tsc = path.join(root, "node_modules/typescript/bin/tsc");
 function compile(file) {
   return spawnSync(
     "node",
-    [tsc, "--noEmit", "--strict", "--target", "es2022", "--lib", "esnext", "--module", "nodenext", "--moduleResolution", "nodenext",
+    [tsc, "--noEmit", "--strict", "--target", "es2022", "--lib", "es2022", "--module", "nodenext", "--moduleResolution", "nodenext",
       "--skipLibCheck", "false", "--types", "", path.join(root, "tests/js/types", file)],
     { cwd: root, encoding: "utf8" },
   );

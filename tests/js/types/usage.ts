@@ -16,7 +16,7 @@ const h: number = state.channels.altitudeMsl_ft;
 const name: ChannelName = "eulerAngle_deg_Roll";
 const roll: Float64Array = sim.channel(name);
 const report: CaseReport = verifyCase("09", {});
-const pass: boolean = report.channels.every((c) => c.pass && c.ratio !== undefined);
+const pass: boolean = report.channels.every((c) => c.pass && (c.ratio === null || c.ratio >= 0));
 const text: string = formatReport({ cases: [report] }, 0.1);
 console.log(yaw, h, roll.length, pass, text.length, report.status === "no-data");
 sim.free();
