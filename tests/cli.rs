@@ -50,10 +50,14 @@ fn verify_json_is_one_object_with_the_documented_fields() {
     assert_eq!(ids, ["01", "02", "03", "04", "05", "06", "07", "08", "09", "10"]);
     for c in cases {
         let status = c["status"].as_str().unwrap();
-        match c["id"].as_str().unwrap() {
-            "03" | "08" => assert_eq!(status, "no-data"),
-            _ => assert_eq!(status, "pass"),
-        }
+        let id = c["id"].as_str().unwrap();
+        let folder = aloft::check::case_scenario(id)
+            .unwrap()
+            .verification
+            .unwrap()
+            .folder;
+        let has_data = nasa().join("Atmospheric_checkcases").join(folder).is_dir();
+        assert_eq!(status, if has_data { "pass" } else { "no-data" }, "case {id}");
         for ch in c["channels"].as_array().unwrap() {
             for key in [
                 "name",
@@ -75,15 +79,33 @@ fn verify_json_is_one_object_with_the_documented_fields() {
 
 #[test]
 fn verify_table_ends_with_a_summary_line() {
-    let o = aloft(&["verify", "--case", "01", "--case", "03"]);
+    let o = aloft(&["verify", "--case", "01"]);
     assert_eq!(o.status.code(), Some(0));
     let text = stdout(&o);
     assert!(text.contains("Case 01 - Dropped sphere, no drag: PASS"), "{text}");
     assert!(text.contains("altitudeMsl_ft"));
-    assert!(text.contains("Case 03 - Tumbling brick with damping: NO DATA"));
     let last = text.trim_end().lines().last().unwrap();
     assert!(
-        last.starts_with("VERIFIED: 2 cases: 1 pass, 0 fail, 1 no data; 36/36 channels pass"),
+        last.starts_with("VERIFIED: 1 cases: 1 pass, 0 fail, 0 no data; 36/36 channels pass"),
+        "{last}"
+    );
+}
+
+#[test]
+fn a_case_without_data_says_so_and_nothing_is_called_verified() {
+    // An empty data folder laid out as NASA's: the case runs and reports no data.
+    let dir = temp_dir("empty");
+    std::fs::create_dir_all(dir.join("Atmospheric_checkcases")).unwrap();
+    let o = aloft(&["verify", "--data", dir.to_str().unwrap(), "--case", "03"]);
+    assert_eq!(o.status.code(), Some(0), "nothing failed");
+    let text = stdout(&o);
+    assert!(
+        text.contains("Case 03 - Tumbling brick with damping: NO DATA"),
+        "{text}"
+    );
+    let last = text.trim_end().lines().last().unwrap();
+    assert!(
+        last.starts_with("NOTHING COMPARED: 1 cases: 0 pass, 0 fail, 1 no data"),
         "{last}"
     );
 }

@@ -27,11 +27,20 @@ fn files(id: &str) -> Vec<(String, String)> {
     data::case_files(&data_dir(), id, &folder).unwrap()
 }
 
-const WITH_DATA: [&str; 8] = ["01", "02", "04", "05", "06", "07", "09", "10"];
+/// The defined cases the data folder has NASA files for (01, 02, 04-07, 09, 10 in the copy
+/// this project is developed with; a complete NASA copy adds 03 and 08).
+fn with_data() -> Vec<&'static str> {
+    let ids: Vec<&str> = check::case_ids()
+        .into_iter()
+        .filter(|id| !files(id).is_empty())
+        .collect();
+    assert!(!ids.is_empty(), "the data folder holds no defined case");
+    ids
+}
 
 #[test]
 fn nesc_cases_with_data_pass_the_family_test_on_every_channel() {
-    for id in WITH_DATA {
+    for id in with_data() {
         let report = check::verify_case(id, &files(id)).unwrap();
         let failing: Vec<String> = report
             .channels
@@ -285,7 +294,7 @@ fn regress_verification_report_matches_its_golden_digest() {
 fn nesc_the_web_pages_compact_data_verifies_to_the_same_figures() {
     // `aloft web-data` keeps only the columns and rows verification reads: the report from
     // the compact files must equal the one from NASA's files exactly.
-    for id in WITH_DATA {
+    for id in with_data() {
         let full = files(id);
         let (sim, _) = check::run_case(id).unwrap();
         let spec = sim.scenario().verification.clone().unwrap();

@@ -81,10 +81,12 @@ fn wasm_nesc_verification_passes_with_the_native_figures() {
             data.write(text.as_bytes());
         }
         let report = check::verify_case(id, &f).unwrap();
-        match id {
-            "03" | "08" => assert_eq!(report.status, Status::NoData),
-            _ => assert_eq!(report.status, Status::Pass, "case {id} fails in wasm"),
-        }
+        let expected = if f.is_empty() {
+            Status::NoData
+        } else {
+            Status::Pass
+        };
+        assert_eq!(report.status, expected, "case {id} in wasm");
         cases.push(report);
     }
     let report = Report { cases }.to_json();
