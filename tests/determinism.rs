@@ -7,6 +7,8 @@
 
 use std::collections::BTreeMap;
 
+mod support;
+
 use aloft::check;
 use aloft::sim::Simulation;
 
@@ -80,14 +82,10 @@ fn stepping_and_running_give_the_same_history() {
 
 #[test]
 fn dormand_prince_resumes_bit_identically_across_run_until_calls() {
-    let text = check::case_json("09").unwrap().replace(
-        r#""method": "rk4",
-    "step": "0.01 s""#,
-        r#""method": "dopri5", "rtol": 1e-10, "atol": 1e-10"#,
-    );
-    let mut a = Simulation::from_json(&text).unwrap();
+    let scenario = support::with_dopri("09", 1e-10);
+    let mut a = Simulation::new(scenario.clone()).unwrap();
     a.run().unwrap();
-    let mut b = Simulation::from_json(&text).unwrap();
+    let mut b = Simulation::new(scenario.clone()).unwrap();
     for t in [0.05, 3.333, 3.4, 17.0, 30.0] {
         b.run_until(t).unwrap();
         assert_eq!(b.time(), t);
@@ -102,18 +100,14 @@ fn dormand_prince_resumes_bit_identically_across_run_until_calls() {
 
 #[test]
 fn dormand_prince_steps_land_on_exact_output_times() {
-    let text = check::case_json("09").unwrap().replace(
-        r#""method": "rk4",
-    "step": "0.01 s""#,
-        r#""method": "dopri5", "rtol": 1e-10, "atol": 1e-10"#,
-    );
-    let mut a = Simulation::from_json(&text).unwrap();
+    let scenario = support::with_dopri("09", 1e-10);
+    let mut a = Simulation::new(scenario.clone()).unwrap();
     for k in 1..=300 {
         a.step().unwrap();
         assert_eq!(a.time(), k as f64 * 0.1, "step {k}");
         assert_eq!(a.recorder().len(), k + 1);
     }
-    let mut b = Simulation::from_json(&text).unwrap();
+    let mut b = Simulation::new(scenario.clone()).unwrap();
     b.run().unwrap();
     assert_eq!(
         a.recorder(),

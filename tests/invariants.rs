@@ -1,23 +1,19 @@
 //! Conservation laws the equations of motion must honour.
 
 use aloft::dynamics::RigidBody;
-use aloft::scenario::Scenario;
+use aloft::scenario::{IntegratorSpec, Scenario};
 use aloft::sim::Simulation;
 
-/// A check-case with another RK4 step (recording every step).
-fn case_with_step(id: &str, step: &str) -> Scenario {
-    let text = aloft::check::case_json(id)
-        .unwrap()
-        .replace("\"step\": \"0.01 s\"", &format!("\"step\": \"{step}\""))
-        .replace(
-            "\"output_step\": \"0.1 s\"",
-            &format!("\"output_step\": \"{step}\""),
-        );
-    Scenario::from_json(&text).unwrap()
+/// A check-case with another RK4 step, in seconds (recording every step).
+fn case_with_step(id: &str, step: f64) -> Scenario {
+    let mut s = aloft::check::case_scenario(id).unwrap();
+    s.integrator = IntegratorSpec::Rk4 { step };
+    s.output_step = step;
+    s
 }
 
 /// Largest relative change of a quantity over a 30 s run.
-fn drift(id: &str, step: &str, f: impl Fn(&Simulation) -> f64) -> f64 {
+fn drift(id: &str, step: f64, f: impl Fn(&Simulation) -> f64) -> f64 {
     let mut sim = Simulation::new(case_with_step(id, step)).unwrap();
     let e0 = f(&sim);
     let mut worst: f64 = 0.0;
@@ -33,8 +29,8 @@ fn invariant_dragless_sphere_conserves_its_energy_in_the_rotating_frame() {
     // Case 1: no drag, J2 gravitation, rotating WGS-84. The Jacobi integral
     // ½|v_rel|² + U − ½|ω × r|² is conserved by the exact flow; RK4's error in it is O(h⁴).
     let energy = |s: &Simulation| s.outputs().specific_energy;
-    let coarse = drift("01", "0.1 s", energy);
-    let fine = drift("01", "0.05 s", energy);
+    let coarse = drift("01", 0.1, energy);
+    let fine = drift("01", 0.05, energy);
     // A 30 s drop is gentle enough that the truncation error at these steps is below
     // roundoff: the bound is roundoff accumulated over ~600 steps, √600 × 1.1e-16 ≈ 3e-15.
     assert!(coarse < 5e-15, "relative energy drift {coarse:e} at h = 0.1 s");
@@ -46,7 +42,7 @@ fn invariant_energy_drift_converges_at_fourth_order() {
     // With a step large enough for truncation to dominate roundoff the drift must fall
     // by 2⁴ = 16 per halving (accept > 12: the leading term is not yet pure).
     let energy = |s: &Simulation| s.outputs().specific_energy;
-    let (a, b) = (drift("01", "6 s", energy), drift("01", "3 s", energy));
+    let (a, b) = (drift("01", 6.0, energy), drift("01", 3.0, energy));
     assert!(a / b > 12.0, "drift {a:e} -> {b:e}: ratio {}", a / b);
 }
 
@@ -61,7 +57,7 @@ fn invariant_torque_free_brick_conserves_inertial_angular_momentum_and_kinetic_e
     // Case 2: asymmetric inertia, no aerodynamic moments. H_i = q (J ω) and T = ½ ωᵀ J ω
     // are constants of the exact motion. RK4's local error is ~(h|ω|)⁵/120 ≈ 1e-13 at
     // h = 0.01 s and |ω| ≈ 0.65 rad/s; over 3000 steps that bounds the drift by 3e-10.
-    let mut sim = Simulation::new(case_with_step("02", "0.01 s")).unwrap();
+    let mut sim = Simulation::new(case_with_step("02", 0.01)).unwrap();
     let h0 = angular_momentum(&sim);
     let ke = |s: &Simulation| {
         let w = s.rigid_body().w_b_i;

@@ -7,6 +7,7 @@
 #[path = "../src/bin/aloft/data.rs"]
 #[allow(dead_code)]
 mod data;
+mod support;
 
 use std::path::PathBuf;
 
@@ -218,13 +219,8 @@ fn nesc_dormand_prince_gives_the_same_verified_trajectories() {
     // The adaptive integrator, on the same cases, passes the same family test and lands
     // within 1e-6 ft of RK4's altitude (both are converged far below the tools' spread).
     for id in ["02", "06", "09", "10"] {
-        let r = verify_modified(id, |t| {
-            t.replace(
-                r#""method": "rk4",
-    "step": "0.01 s""#,
-                r#""method": "dopri5", "rtol": 1e-12, "atol": 1e-12, "max_step": "1 s""#,
-            )
-        });
+        let scenario = support::with_dopri(id, 1e-12);
+        let r = check::verify_scenario(scenario.clone(), &files(id)).unwrap();
         assert_eq!(
             r.status,
             Status::Pass,
@@ -232,13 +228,7 @@ fn nesc_dormand_prince_gives_the_same_verified_trajectories() {
             failing_channels(&r)
         );
         let (rk, _) = check::run_case(id).unwrap();
-        let text = check::case_json(id).unwrap().replace(
-            r#""method": "rk4",
-    "step": "0.01 s""#,
-            r#""method": "dopri5", "rtol": 1e-12, "atol": 1e-12, "max_step": "1 s""#,
-        );
-        let mut dp = aloft::sim::Simulation::from_json(&text).unwrap();
-        dp.run().unwrap();
+        let (dp, _) = check::run_scenario(scenario).unwrap();
         let (a, b) = (
             rk.recorder().channel("altitudeMsl_ft").unwrap(),
             dp.recorder().channel("altitudeMsl_ft").unwrap(),

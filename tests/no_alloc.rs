@@ -1,6 +1,8 @@
 //! The step path does not allocate: a counting global allocator sees no allocation while
 //! a started simulation runs to its duration (its recorder reserves what it needs up front).
 
+mod support;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -36,12 +38,7 @@ fn rk4_and_dormand_prince_runs_do_not_allocate() {
     // One test function: the counter is global, and tests in one binary run in parallel.
     let mut rk = aloft::sim::Simulation::from_case("09").unwrap();
     assert_eq!(allocations_during(|| rk.run().unwrap()), 0, "RK4 run allocated");
-    let text = aloft::check::case_json("03").unwrap().replace(
-        r#""method": "rk4",
-    "step": "0.01 s""#,
-        r#""method": "dopri5", "rtol": 1e-10, "atol": 1e-10"#,
-    );
-    let mut dp = aloft::sim::Simulation::from_json(&text).unwrap();
+    let mut dp = aloft::sim::Simulation::new(support::with_dopri("03", 1e-10)).unwrap();
     assert_eq!(
         allocations_during(|| dp.run().unwrap()),
         0,
