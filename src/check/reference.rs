@@ -31,6 +31,45 @@ pub fn nominal_time(t: f64) -> f64 {
     }
 }
 
+fn data_error(source: &str, line: usize, message: String) -> Error {
+    Error::Data {
+        file: source.to_string(),
+        line,
+        message,
+    }
+}
+
+/// A CSV file split into its header (names trimmed, quotes removed), the position of its
+/// `time` column and its non-blank data rows with their 1-based line numbers.
+struct Csv<'a> {
+    names: Vec<&'a str>,
+    time_col: usize,
+    rows: Vec<(usize, &'a str)>,
+}
+
+impl<'a> Csv<'a> {
+    fn split(source: &str, text: &'a str) -> Result<Self> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .filter(|(_, l)| !l.trim().is_empty())
+            .map(|(i, l)| (i + 1, l));
+        let (_, header) = lines
+            .next()
+            .ok_or_else(|| data_error(source, 0, "the file is empty".into()))?;
+        let names: Vec<&str> = header.split(',').map(|s| s.trim().trim_matches('"')).collect();
+        let time_col = names
+            .iter()
+            .position(|n| *n == "time")
+            .ok_or_else(|| data_error(source, 1, "the header has no 'time' column".into()))?;
+        Ok(Self {
+            names,
+            time_col,
+            rows: lines.collect(),
+        })
+    }
+}
+
 /// One NASA tool's time history for one case.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ToolData {
@@ -59,18 +98,12 @@ impl ToolData {
     /// a row with the wrong number of fields, a field that is not a number, or times
     /// that go backwards.
     pub fn parse(tool: &str, source: &str, text: &str) -> Result<Self> {
-        let err = |line: usize, message: String| Error::Data {
-            file: source.to_string(),
-            line,
-            message,
-        };
-        let mut lines = text.lines().enumerate().filter(|(_, l)| !l.trim().is_empty());
-        let (_, header) = lines.next().ok_or_else(|| err(0, "the file is empty".into()))?;
-        let names: Vec<&str> = header.split(',').map(|s| s.trim().trim_matches('"')).collect();
-        let time_col = names
-            .iter()
-            .position(|n| *n == "time")
-            .ok_or_else(|| err(1, "the header has no 'time' column".into()))?;
+        let err = |line: usize, message: String| data_error(source, line, message);
+        let Csv {
+            names,
+            time_col,
+            rows,
+        } = Csv::split(source, text)?;
         // Keep the first occurrence of each name.
         let mut keep: Vec<(usize, &str)> = Vec::new();
         for (i, n) in names.iter().enumerate() {
@@ -81,8 +114,7 @@ impl ToolData {
         let mut time = Vec::new();
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); keep.len()];
         let mut fields: Vec<f64> = Vec::with_capacity(names.len());
-        for (idx, line) in lines {
-            let lineno = idx + 1;
+        for (lineno, line) in rows {
             fields.clear();
             for (j, f) in line.split(',').enumerate() {
                 let f = f.trim();
@@ -174,18 +206,11 @@ pub fn tool_from_file_name(case_id: &str, file_name: &str) -> Option<String> {
 /// # Errors
 /// [`Error::Data`] as [`ToolData::parse`] for a file it cannot read.
 pub fn compact_csv(source: &str, text: &str, columns: &[String], grid: &[f64]) -> Result<String> {
-    let err = |line: usize, message: String| Error::Data {
-        file: source.to_string(),
-        line,
-        message,
-    };
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty());
-    let header = lines.next().ok_or_else(|| err(0, "the file is empty".into()))?;
-    let names: Vec<&str> = header.split(',').map(str::trim).collect();
-    let time_col = names
-        .iter()
-        .position(|n| *n == "time")
-        .ok_or_else(|| err(1, "the header has no 'time' column".into()))?;
+    let Csv {
+        names,
+        time_col,
+        rows,
+    } = Csv::split(source, text)?;
     let mut keep_cols = vec![time_col];
     for c in columns {
         if let Some(i) = names.iter().position(|n| n == c) {
@@ -194,13 +219,12 @@ pub fn compact_csv(source: &str, text: &str, columns: &[String], grid: &[f64]) -
             }
         }
     }
-    let rows: Vec<&str> = lines.collect();
     let mut times = Vec::with_capacity(rows.len());
-    for (k, row) in rows.iter().enumerate() {
+    for &(lineno, row) in &rows {
         let field = row.split(',').nth(time_col).unwrap_or("").trim();
         let t: f64 = field
             .parse()
-            .map_err(|_| err(k + 2, format!("time '{field}' is not a number")))?;
+            .map_err(|_| data_error(source, lineno, format!("time '{field}' is not a number")))?;
         times.push(nominal_time(t));
     }
     let mut keep = vec![false; rows.len()];
@@ -221,9 +245,9 @@ pub fn compact_csv(source: &str, text: &str, columns: &[String], grid: &[f64]) -
             .collect::<Vec<_>>()
             .join(",")
     };
-    out.push_str(&pick(header));
+    out.push_str(&keep_cols.iter().map(|&i| names[i]).collect::<Vec<_>>().join(","));
     out.push('\n');
-    for (row, k) in rows.iter().zip(keep) {
+    for (&(_, row), k) in rows.iter().zip(keep) {
         if k {
             out.push_str(&pick(row));
             out.push('\n');
