@@ -257,10 +257,18 @@ impl Model {
     /// Restore invariants after a step: unit quaternion.
     #[inline]
     pub fn project(&self, x: &mut [f64]) {
-        let n = f::sqrt(x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]);
+        let n = f::sqrt(quaternion_norm_squared(x));
         for v in &mut x[6..10] {
             *v /= n;
         }
+    }
+
+    /// Whether the quaternion's norm has drifted far enough (|‖q‖² − 1| > 1e-12) to be
+    /// worth projecting at the cost of a derivative (the derivative normalises it anyway).
+    #[must_use]
+    #[inline]
+    pub fn needs_projection(&self, x: &[f64]) -> bool {
+        (quaternion_norm_squared(x) - 1.0).abs() > 1e-12
     }
 
     /// Everything derived from the state at time `t`.
@@ -298,6 +306,11 @@ impl Model {
                 - 0.5 * shape.omega_vec().cross(e.rb.p_eci).length_squared(),
         }
     }
+}
+
+#[inline]
+fn quaternion_norm_squared(x: &[f64]) -> f64 {
+    x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9]
 }
 
 /// Quantities derived from the state at one instant. SI units, radians.

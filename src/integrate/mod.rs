@@ -37,8 +37,7 @@ impl OdeSystem for crate::dynamics::Model {
         crate::dynamics::Model::project(self, x);
     }
     fn needs_projection(&self, x: &[f64]) -> bool {
-        let n2 = x[6] * x[6] + x[7] * x[7] + x[8] * x[8] + x[9] * x[9];
-        (n2 - 1.0).abs() > 1e-12
+        crate::dynamics::Model::needs_projection(self, x)
     }
 }
 
