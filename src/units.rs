@@ -55,30 +55,85 @@ pub enum Dimension {
     GravParameter,
     /// 1/s (for example a wind gradient, (m/s)/m).
     PerSecond,
+    /// Newtons.
+    Force,
+    /// Newton-metres.
+    Moment,
 }
 
+/// Metres per international mile (exact: 5280 ft).
+pub const MILE: f64 = 5280.0 * FT;
+/// Metres per inch (exact).
+pub const INCH: f64 = 0.0254;
+
 impl Dimension {
-    /// The units accepted for this dimension with their factor to SI. The first is the SI unit.
+    /// The units accepted for this dimension with their factor to SI. The first is the SI unit;
+    /// each unit is listed with the spellings people type for it (`ft`, `feet`, `foot`).
     #[must_use]
+    #[rustfmt::skip]
     pub fn units(self) -> &'static [(&'static str, f64)] {
+        const MIN: f64 = 60.0;
+        const HOUR: f64 = 3600.0;
         match self {
-            Self::Length => &[("m", 1.0), ("km", 1000.0), ("ft", FT), ("nmi", NMI)],
-            Self::Time => &[("s", 1.0), ("min", 60.0), ("h", 3600.0)],
+            Self::Length => &[
+                ("m", 1.0), ("meter", 1.0), ("meters", 1.0), ("metre", 1.0), ("metres", 1.0),
+                ("km", 1000.0),
+                ("ft", FT), ("feet", FT), ("foot", FT),
+                ("in", INCH), ("inch", INCH), ("inches", INCH),
+                ("mi", MILE), ("mile", MILE), ("miles", MILE),
+                ("nmi", NMI),
+            ],
+            Self::Time => &[
+                ("s", 1.0), ("sec", 1.0), ("second", 1.0), ("seconds", 1.0),
+                ("ms", 1e-3),
+                ("min", MIN), ("minute", MIN), ("minutes", MIN),
+                ("h", HOUR), ("hr", HOUR), ("hour", HOUR), ("hours", HOUR),
+            ],
             Self::Speed => &[
                 ("m/s", 1.0),
-                ("ft/s", FT),
-                ("km/h", 1000.0 / 3600.0),
-                ("kt", KNOT),
+                ("km/h", 1000.0 / HOUR), ("kph", 1000.0 / HOUR),
+                ("ft/s", FT), ("fps", FT),
+                ("ft/min", FT / MIN), ("fpm", FT / MIN),
+                ("mph", MILE / HOUR), ("mi/h", MILE / HOUR),
+                ("kt", KNOT), ("kts", KNOT), ("kn", KNOT), ("knot", KNOT), ("knots", KNOT),
             ],
-            Self::Mass => &[("kg", 1.0), ("slug", SLUG), ("lbm", LBM)],
-            Self::Area => &[("m2", 1.0), ("ft2", FT * FT)],
-            Self::Inertia => &[("kg*m2", 1.0), ("slug*ft2", SLUG_FT2)],
-            Self::Angle => &[("rad", 1.0), ("deg", DEG)],
-            Self::AngularRate => &[("rad/s", 1.0), ("deg/s", DEG)],
-            Self::GravParameter => &[("m3/s2", 1.0), ("ft3/s2", FT * FT * FT)],
+            Self::Mass => &[("kg", 1.0), ("g", 1e-3), ("slug", SLUG), ("slugs", SLUG), ("lbm", LBM)],
+            Self::Area => &[("m2", 1.0), ("m^2", 1.0), ("ft2", FT * FT), ("ft^2", FT * FT)],
+            Self::Inertia => &[
+                ("kg*m2", 1.0), ("kg*m^2", 1.0), ("kg m^2", 1.0),
+                ("slug*ft2", SLUG_FT2), ("slug*ft^2", SLUG_FT2), ("slug ft^2", SLUG_FT2),
+            ],
+            Self::Angle => &[
+                ("rad", 1.0), ("radian", 1.0), ("radians", 1.0),
+                ("deg", DEG), ("degree", DEG), ("degrees", DEG), ("°", DEG),
+            ],
+            Self::AngularRate => &[
+                ("rad/s", 1.0),
+                ("deg/s", DEG), ("°/s", DEG),
+                ("rpm", 2.0 * core::f64::consts::PI / MIN),
+            ],
+            Self::GravParameter => &[("m3/s2", 1.0), ("m^3/s^2", 1.0), ("ft3/s2", FT * FT * FT), ("ft^3/s^2", FT * FT * FT)],
             Self::PerSecond => &[("1/s", 1.0), ("(m/s)/m", 1.0), ("(ft/s)/ft", 1.0)],
+            Self::Force => &[("N", 1.0), ("kN", 1000.0), ("lbf", LBF), ("lb", LBF)],
+            Self::Moment => &[("N*m", 1.0), ("N m", 1.0), ("ft*lbf", FT_LBF), ("lbf*ft", FT_LBF), ("ft*lb", FT_LBF)],
         }
     }
+
+    /// Every dimension, for documentation and tests.
+    pub const ALL: [Self; 12] = [
+        Self::Length,
+        Self::Time,
+        Self::Speed,
+        Self::Mass,
+        Self::Area,
+        Self::Inertia,
+        Self::Angle,
+        Self::AngularRate,
+        Self::GravParameter,
+        Self::PerSecond,
+        Self::Force,
+        Self::Moment,
+    ];
 
     /// Human name of the dimension, for error messages.
     #[must_use]
@@ -94,6 +149,8 @@ impl Dimension {
             Self::AngularRate => "an angular rate",
             Self::GravParameter => "a gravitational parameter",
             Self::PerSecond => "a rate per second",
+            Self::Force => "a force",
+            Self::Moment => "a moment",
         }
     }
 }
@@ -105,16 +162,14 @@ impl Dimension {
 /// unparseable or non-finite number). The caller adds the field path.
 pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, String> {
     let text = text.trim();
-    let (num, unit) = match text.find(|c: char| c.is_whitespace()) {
-        Some(i) => (&text[..i], text[i..].trim()),
-        None => {
-            return Err(format!(
-                "'{text}' has no unit; write a number (SI: {}) or \"<number> <unit>\" with unit one of {}",
-                dim.units()[0].0,
-                unit_list(dim)
-            ))
-        }
-    };
+    let (num, unit) = split_number(text);
+    if unit.is_empty() {
+        return Err(format!(
+            "'{text}' has no unit; write a number (SI: {}) or \"<number> <unit>\" with unit one of {}",
+            dim.units()[0].0,
+            unit_list(dim)
+        ));
+    }
     let value: f64 = num
         .parse()
         .map_err(|_| format!("'{num}' in '{text}' is not a number"))?;
@@ -127,6 +182,12 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, String> {
         .find(|(name, _)| *name == unit)
         .map(|(_, f)| *f)
         .ok_or_else(|| {
+            // The one confusion worth a word of its own: "lb" is a force (lbf) here.
+            if dim == Dimension::Mass && matches!(unit, "lb" | "lbs" | "lbf") {
+                return format!(
+                    "'{unit}' is a pound-force; a mass in pounds is 'lbm' (\"{num} lbm\"), or give it in slug or kg"
+                );
+            }
             format!(
                 "unknown unit '{unit}' for {} (expected one of {})",
                 dim.name(),
@@ -138,6 +199,84 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, String> {
         return Err(format!("'{text}' is beyond the range of a double in SI units"));
     }
     Ok(si)
+}
+
+/// Split `"30000 ft"`, `"30000ft"` or `"-1.5e3 m/s"` into the number and the unit (trimmed).
+/// The number is the longest leading run of characters a decimal number can contain; the
+/// exponent's `e` belongs to it only when digits follow it (so `"3e"` is 3 and unit `e`).
+pub fn split_number(text: &str) -> (&str, &str) {
+    if let Some(i) = text.find(char::is_whitespace) {
+        return (&text[..i], text[i..].trim());
+    }
+    let b = text.as_bytes();
+    let mut i = 0;
+    if i < b.len() && matches!(b[i], b'+' | b'-') {
+        i += 1;
+    }
+    while i < b.len() && (b[i].is_ascii_digit() || b[i] == b'.') {
+        i += 1;
+    }
+    if i < b.len() && matches!(b[i], b'e' | b'E') {
+        let mut j = i + 1;
+        if j < b.len() && matches!(b[j], b'+' | b'-') {
+            j += 1;
+        }
+        if j < b.len() && b[j].is_ascii_digit() {
+            while j < b.len() && b[j].is_ascii_digit() {
+                j += 1;
+            }
+            i = j;
+        }
+    }
+    if i == 0 {
+        // Not a number at all ("abc ft" is caught above; "NaN", "inf", "ft"): keep the whole
+        // text as the number so the message quotes it.
+        return (text, "");
+    }
+    (&text[..i], text[i..].trim())
+}
+
+impl Dimension {
+    /// This dimension as exponents, to compare with a model's declared units.
+    #[must_use]
+    pub fn dim(self) -> Dim {
+        match self {
+            Self::Length => Dim::LENGTH,
+            Self::Time => Dim::TIME,
+            Self::Speed => Dim::SPEED,
+            Self::Mass => Dim::MASS,
+            Self::Area => Dim::AREA,
+            Self::Inertia => Dim::INERTIA,
+            Self::Angle => Dim::ANGLE,
+            Self::AngularRate => Dim::ANGULAR_RATE,
+            Self::GravParameter => Dim([3, 0, -2, 0, 0]),
+            Self::PerSecond => Dim([0, 0, -1, 0, 0]),
+            Self::Force => Dim::FORCE,
+            Self::Moment => Dim::MOMENT,
+        }
+    }
+}
+
+/// A unit as a scenario's quantities accept it (any dimension's table), with its factor to SI
+/// and its dimension; `None` for a unit no table lists.
+#[must_use]
+pub fn typed_unit(name: &str) -> Option<Unit> {
+    Dimension::ALL.iter().find_map(|d| {
+        d.units()
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|&(_, factor)| Unit { factor, dim: d.dim() })
+    })
+}
+
+/// Every accepted unit, one line per dimension, as the README lists them.
+#[must_use]
+pub fn unit_table() -> String {
+    Dimension::ALL
+        .iter()
+        .map(|d| format!("{}: {}", d.name(), unit_list(*d)))
+        .collect::<Vec<_>>()
+        .join("\n")
 }
 
 /// A number for a message: as Rust prints it, unless it is so large or small that its
@@ -183,10 +322,58 @@ mod tests {
     }
 
     #[test]
+    fn the_spellings_people_type_are_the_exact_units() {
+        let q = |t: &str, d| parse_quantity(t, d).unwrap();
+        for t in ["1000 ft", "1000 feet", "1000 foot", "1000ft", "1e3 ft", "1e3ft"] {
+            assert_eq!(q(t, Dimension::Length), 304.8, "{t}");
+        }
+        // 1 mi = 5280 ft = 1609.344 m, 1 in = 2.54 cm (exact).
+        assert_eq!(q("1 mi", Dimension::Length), 1609.344);
+        assert_eq!(q("12 in", Dimension::Length), 12.0 * 0.0254);
+        assert_eq!(q("2 metres", Dimension::Length), 2.0);
+        // 1 mph = 0.44704 m/s exactly; 1 knot = 1852/3600 m/s; 1 ft/min = 0.00508 m/s.
+        assert!((q("1 mph", Dimension::Speed) - 0.447_04).abs() < 1e-16);
+        assert_eq!(q("250 knots", Dimension::Speed), 250.0 * 1852.0 / 3600.0);
+        assert_eq!(q("250kts", Dimension::Speed), q("250 kt", Dimension::Speed));
+        assert_eq!(q("36 km/h", Dimension::Speed), 10.0);
+        assert!((q("1000 ft/min", Dimension::Speed) - 5.08).abs() < 1e-14);
+        assert_eq!(q("-3.5m/s", Dimension::Speed), -3.5);
+        assert_eq!(q("90 degrees", Dimension::Angle), core::f64::consts::FRAC_PI_2);
+        assert_eq!(q("90°", Dimension::Angle), core::f64::consts::FRAC_PI_2);
+        assert_eq!(q("60 rpm", Dimension::AngularRate), 2.0 * core::f64::consts::PI);
+        assert_eq!(q("2 minutes", Dimension::Time), 120.0);
+        assert_eq!(q("250 ms", Dimension::Time), 0.25);
+        assert_eq!(q("1 lb", Dimension::Force), LBF);
+        assert_eq!(q("1 lbm", Dimension::Mass), LBM);
+        assert_eq!(q("1 slug ft^2", Dimension::Inertia), SLUG_FT2);
+    }
+
+    #[test]
+    fn pounds_in_a_mass_field_point_to_lbm() {
+        for t in ["100 lb", "100lbs", "100 lbf"] {
+            let e = parse_quantity(t, Dimension::Mass).unwrap_err();
+            assert!(e.contains("pound-force") && e.contains("\"100 lbm\""), "{e}");
+        }
+    }
+
+    #[test]
+    fn every_unit_is_unique_within_its_dimension_and_parses() {
+        for d in Dimension::ALL {
+            let names: Vec<_> = d.units().iter().map(|u| u.0).collect();
+            for (i, n) in names.iter().enumerate() {
+                assert!(!names[..i].contains(n), "{n} twice in {}", d.name());
+                let (_, f) = d.units()[i];
+                assert_eq!(parse_quantity(&format!("2 {n}"), d).unwrap(), 2.0 * f, "{n}");
+            }
+        }
+        assert!(unit_table().lines().count() == Dimension::ALL.len());
+    }
+
+    #[test]
     fn rejects_bad_quantities_with_a_reason() {
         let e = parse_quantity("30000 fts", Dimension::Length).unwrap_err();
         assert!(
-            e.contains("unknown unit 'fts'") && e.contains("m, km, ft, nmi"),
+            e.contains("unknown unit 'fts'") && e.contains("m, meter") && e.contains("ft, feet"),
             "{e}"
         );
         let e = parse_quantity("30000", Dimension::Length).unwrap_err();
@@ -196,6 +383,13 @@ mod tests {
         let e = parse_quantity("10 ft", Dimension::Angle).unwrap_err();
         assert!(e.contains("an angle"), "{e}");
         assert!(parse_quantity("NaN ft", Dimension::Length).is_err());
+        assert!(parse_quantity("NaN", Dimension::Length).unwrap_err().contains("no unit"));
+        assert!(parse_quantity("inf ft", Dimension::Length).is_err());
+        assert!(parse_quantity("ft", Dimension::Length).is_err());
+        let e = parse_quantity("3e ft", Dimension::Length).unwrap_err();
+        assert!(e.contains("not a number"), "{e}");
+        let e = parse_quantity("3x", Dimension::Length).unwrap_err();
+        assert!(e.contains("unknown unit 'x'"), "{e}");
     }
 }
 

@@ -699,7 +699,7 @@ fn nesc_ned_rate_frame_matches_sim05_case_15_initial_rates() {
     // Case 15 (F-16 circling at 89.95° N) starts with body rates zero relative to the local
     // NED frame in sim05: ω_b/i = C_b←ned (ω_e + transport rate). Rebuild that from row 0 of
     // sim05's file with RateFrame::Ned and compare with the inertial rates it prints.
-    use aloft::dynamics::{InitialConditions, Planet, RateFrame, RigidBody};
+    use aloft::dynamics::{InitialConditions, Planet, RateFrame, RigidBody, VelocityFrame};
     use aloft::earth::Geodetic;
     use aloft::math::DVec3;
     use aloft::units::{DEG, FT};
@@ -720,6 +720,7 @@ fn nesc_ned_rate_frame_matches_sim05_case_15_initial_rates() {
             row0("feVelocity_ft_s_Y"),
             row0("feVelocity_ft_s_Z"),
         ) * FT,
+        velocity_frame: VelocityFrame::Ground,
         euler: DVec3::new(
             row0("eulerAngle_deg_Yaw"),
             row0("eulerAngle_deg_Pitch"),

@@ -69,13 +69,26 @@ pub enum RateFrame {
     Ned,
 }
 
+/// What an initial velocity is relative to.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum VelocityFrame {
+    /// Relative to the ground (the rotating planet).
+    #[default]
+    Ground,
+    /// Relative to the air mass: the scenario's wind at the initial position and t = 0 is
+    /// added to give the ground velocity.
+    Air,
+}
+
 /// Initial conditions, SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct InitialConditions {
     /// Geodetic position.
     pub position: Geodetic,
-    /// Velocity relative to the planet, NED, m/s.
+    /// Velocity, NED, m/s, relative to `velocity_frame`.
     pub v_ned: DVec3,
+    /// What `v_ned` is relative to.
+    pub velocity_frame: VelocityFrame,
     /// Euler angles (yaw, pitch, roll) from NED to body, rad.
     pub euler: DVec3,
     /// Body angular rate (p, q, r), body axes, rad/s, relative to `rate_frame`.
@@ -127,7 +140,11 @@ impl RigidBody {
         let g = ic.position;
         let p = shape.to_ecef(&g);
         let c_ecef_from_ned = Ellipsoid::c_ecef_from_ned(g.lat, g.lon);
-        let v = c_ecef_from_ned * ic.v_ned + shape.omega_vec().cross(p);
+        let v_ned = match ic.velocity_frame {
+            VelocityFrame::Ground => ic.v_ned,
+            VelocityFrame::Air => ic.v_ned + planet.wind.wind_ned(&g, 0.0),
+        };
+        let v = c_ecef_from_ned * v_ned + shape.omega_vec().cross(p);
         let c_b_from_ned = crate::math::dcm_b_from_ned(ic.euler.x, ic.euler.y, ic.euler.z);
         let c_eci_from_b = c_ecef_from_ned * c_b_from_ned.transpose();
         let q = DQuat::from_mat3(&c_eci_from_b).normalize();
@@ -135,7 +152,7 @@ impl RigidBody {
             RateFrame::Inertial => ic.body_rate,
             RateFrame::Earth => ic.body_rate + q.inverse() * shape.omega_vec(),
             RateFrame::Ned => {
-                let w_ned_i = shape.earth_rate_ned(g.lat) + shape.transport_rate_ned(&g, ic.v_ned);
+                let w_ned_i = shape.earth_rate_ned(g.lat) + shape.transport_rate_ned(&g, v_ned);
                 ic.body_rate + c_b_from_ned * w_ned_i
             }
         };

@@ -35,7 +35,7 @@ pub(crate) mod reader;
 use serde_json::Value;
 
 use crate::atmosphere::{Atmosphere, Dispersion};
-use crate::dynamics::{InitialConditions, Planet, RateFrame};
+use crate::dynamics::{InitialConditions, Planet, RateFrame, VelocityFrame};
 use crate::earth::{Ellipsoid, Geodetic, ROUND_EARTH_R, WGS84_A, WGS84_GM, WGS84_J2, WGS84_OMEGA};
 use crate::error::{Error, Result};
 use crate::gravity::Gravity;
@@ -998,19 +998,13 @@ fn parse_initial(o: Obj) -> Result<InitialConditions> {
     use core::f64::consts::{FRAC_PI_2, PI};
     let lat = o.quantity("latitude", D::Angle)?;
     if lat.abs() > FRAC_PI_2 * (1.0 + 1e-15) {
-        return Err(o.err(
-            "latitude",
-            format!("{} deg is outside [-90, 90]", show(lat.to_degrees())),
-        ));
+        return Err(angle_range(&o, "latitude", lat, "[-90, 90]"));
     }
     let lon = o.quantity("longitude", D::Angle)?;
     if lon.abs() > 2.0 * PI {
         // Beyond a turn either way the wrap would not be exact (1e20 deg has no digits left
         // below 360).
-        return Err(o.err(
-            "longitude",
-            format!("{} deg is outside [-360, 360]", show(lon.to_degrees())),
-        ));
+        return Err(angle_range(&o, "longitude", lon, "[-360, 360]"));
     }
     let lon = crate::math::wrap_pi(lon);
     let alt = o.quantity("altitude", D::Length)?;
@@ -1023,7 +1017,6 @@ fn parse_initial(o: Obj) -> Result<InitialConditions> {
             ),
         ));
     }
-    let v_ned = o.opt_vec3("velocity_ned", D::Speed)?;
     let euler = match o.opt_obj("attitude")? {
         None => DVec3::ZERO,
         Some(a) => {
@@ -1033,14 +1026,11 @@ fn parse_initial(o: Obj) -> Result<InitialConditions> {
                 a.opt_quantity("roll", D::Angle, 0.0)?,
             );
             if e.y.abs() > FRAC_PI_2 * (1.0 + 1e-15) {
-                return Err(a.err("pitch", "must be within [-90, 90] deg"));
+                return Err(angle_range(&a, "pitch", e.y, "[-90, 90]"));
             }
             for (name, v) in [("yaw", e.x), ("roll", e.z)] {
                 if v.abs() > 2.0 * PI {
-                    return Err(a.err(
-                        name,
-                        format!("{} deg is outside [-360, 360]", show(v.to_degrees())),
-                    ));
+                    return Err(angle_range(&a, name, v, "[-360, 360]"));
                 }
             }
             a.finish(&["yaw", "pitch", "roll"])?;
@@ -1079,21 +1069,78 @@ fn parse_initial(o: Obj) -> Result<InitialConditions> {
             (w, frame)
         }
     };
+    let (v_ned, velocity_frame) = match (o.get("velocity_ned"), o.opt_obj("velocity")?) {
+        (Some(_), Some(_)) => {
+            return Err(o.err(
+                "velocity",
+                "give either velocity_ned (NED components) or velocity (speed, heading, flight path), not both",
+            ))
+        }
+        (_, Some(v)) => parse_velocity(v, euler.x)?,
+        (_, None) => (o.opt_vec3("velocity_ned", D::Speed)?, VelocityFrame::Ground),
+    };
     o.finish(&[
         "latitude",
         "longitude",
         "altitude",
         "velocity_ned",
+        "velocity",
         "attitude",
         "body_rate",
     ])?;
     Ok(InitialConditions {
         position: Geodetic { lat, lon, alt },
         v_ned,
+        velocity_frame,
         euler,
         body_rate,
         rate_frame,
     })
+}
+
+/// `initial.velocity`: a speed relative to the ground or the air, along a heading (default
+/// the attitude's yaw) and a flight-path angle (climb positive, default 0).
+fn parse_velocity(v: Obj, yaw: f64) -> Result<(DVec3, VelocityFrame)> {
+    use core::f64::consts::{FRAC_PI_2, PI};
+    let (key, frame) = match (v.get("airspeed"), v.get("ground_speed")) {
+        (Some(_), None) => ("airspeed", VelocityFrame::Air),
+        (None, Some(_)) => ("ground_speed", VelocityFrame::Ground),
+        _ => {
+            return Err(v.err(
+                "airspeed",
+                "give exactly one of airspeed (relative to the air mass) or ground_speed (relative to the ground)",
+            ))
+        }
+    };
+    let speed = v.quantity(key, D::Speed)?;
+    if speed < 0.0 {
+        return Err(v.err(key, "must not be negative (turn the heading instead)"));
+    }
+    let heading = v.opt_quantity("heading", D::Angle, yaw)?;
+    if heading.abs() > 2.0 * PI {
+        return Err(angle_range(&v, "heading", heading, "[-360, 360]"));
+    }
+    let gamma = v.opt_quantity("flight_path", D::Angle, 0.0)?;
+    if gamma.abs() > FRAC_PI_2 * (1.0 + 1e-15) {
+        return Err(angle_range(&v, "flight_path", gamma, "[-90, 90]"));
+    }
+    let accepted = [key, "heading", "flight_path"];
+    let v_ned = speed * DVec3::new(gamma.cos() * heading.cos(), gamma.cos() * heading.sin(), -gamma.sin());
+    v.finish(&accepted)?;
+    Ok((v_ned, frame))
+}
+
+/// An angle outside its range, said in degrees; a bare number gets the reminder that bare
+/// numbers are SI, radians (`"latitude": 45` is 45 rad, not 45 deg).
+fn angle_range(o: &Obj, key: &'static str, value: f64, range_deg: &str) -> Error {
+    let mut message = format!("{} deg is outside {range_deg} deg", show(value.to_degrees()));
+    if matches!(o.get(key), Some(Value::Number(_))) {
+        message.push_str(&format!(
+            "; a bare number is SI, radians: for degrees write \"{} deg\"",
+            show(value)
+        ));
+    }
+    o.err(key, message)
 }
 
 fn parse_integrator(o: Obj) -> Result<IntegratorSpec> {

@@ -328,14 +328,25 @@ pub fn value_in(v: &Value, to: &str) -> std::result::Result<f64, String> {
         Value::Number(x) => *x,
         Value::Quantity(text) => {
             let text = text.trim();
-            let (num, unit) = text.split_once(char::is_whitespace).unwrap_or((text, ""));
+            let (num, unit) = crate::units::split_number(text);
             let x: f64 = num
                 .parse()
                 .map_err(|_| format!("'{num}' in '{text}' is not a number"))?;
-            let unit = unit.trim().replace('/', "_").replace('*', "");
             if unit.is_empty() {
                 x
+            } else if let Some(typed) = crate::units::typed_unit(unit) {
+                // A unit as people type it (`knots`, `mph`, `lb`), then the model's own.
+                let target = parse_dml_unit(to).map_err(|e| format!("'{text}': {e}"))?;
+                if typed.dim != target.dim {
+                    return Err(format!(
+                        "'{text}': '{unit}' ({}) cannot be converted to '{to}' ({})",
+                        typed.dim.describe(),
+                        target.dim.describe()
+                    ));
+                }
+                x * (typed.factor / target.factor)
             } else {
+                let unit = unit.replace('/', "_").replace('*', "");
                 x * conversion(&unit, to).map_err(|e| format!("'{text}': {e}"))?
             }
         }

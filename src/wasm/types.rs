@@ -145,7 +145,13 @@ export interface InitialSpec {
   latitude: Quantity;
   longitude: Quantity;
   altitude: Quantity;
+  /** Velocity over the ground, NED components (exclusive with `velocity`). */
   velocity_ned?: Vec3Q;
+  /** Speed through the air (`airspeed`, the scenario's wind added) or over the ground
+   * (`ground_speed`), along `heading` (default: the attitude's yaw) and `flight_path` (climb positive, default 0). */
+  velocity?:
+    | { airspeed: Quantity; heading?: Quantity; flight_path?: Quantity }
+    | { ground_speed: Quantity; heading?: Quantity; flight_path?: Quantity };
   attitude?: { yaw?: Quantity; pitch?: Quantity; roll?: Quantity };
   /** Body rate relative to `frame`; omitted means zero relative to the Earth (turning with the launch site). */
   body_rate?: { frame: "inertial" | "earth" | "ned"; p?: Quantity; q?: Quantity; r?: Quantity };
