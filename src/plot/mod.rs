@@ -21,8 +21,8 @@ pub struct Curve {
     pub pieces: Vec<Vec<(f64, f64)>>,
 }
 
-/// A channel against time: aloft, every NASA tool, and aloft's error against the median
-/// of the tools with the tools' own envelope around that median.
+/// A channel against time: aloft, every NASA tool, and the differences from the median of
+/// the tools (aloft's and each tool's), so an outlier tool shows at a glance.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ChannelFigure {
     /// Channel name.
@@ -31,12 +31,14 @@ pub struct ChannelFigure {
     pub unit: String,
     /// aloft's curve.
     pub ours: Curve,
+    /// The tool number of each entry of `tools` (`"05"`).
+    pub tool_ids: Vec<String>,
     /// Each tool's curve.
     pub tools: Vec<Curve>,
     /// (t, aloft − median), on aloft's output grid where at least one tool reports.
-    pub error: Vec<(f64, f64)>,
-    /// (t, min over tools − median, max over tools − median).
-    pub band: Vec<(f64, f64, f64)>,
+    pub error: Curve,
+    /// (t, tool − median) for each tool, on the same grid.
+    pub tool_errors: Vec<Curve>,
 }
 
 /// Split a series into pieces where a wrapping angle jumps by more than 180°.
@@ -57,6 +59,19 @@ fn pieces(points: impl Iterator<Item = (f64, f64)>, wraps: bool) -> Vec<Vec<(f64
     out
 }
 
+/// The tools that report `name` and are not excluded from it by `spec`, with the column.
+fn used_tools<'a>(
+    tools: &'a [ToolData],
+    name: &str,
+    spec: Option<&VerificationSpec>,
+) -> Vec<(&'a ToolData, &'a [f64])> {
+    tools
+        .iter()
+        .filter(|t| spec.is_none_or(|s| !s.is_excluded(&t.tool, name)))
+        .filter_map(|t| t.column(name).map(|c| (t, c)))
+        .collect()
+}
+
 /// The figure of `name` for a finished run `ours` and the tools' data. Tools left out of
 /// this channel by `spec` are left out here too.
 #[must_use]
@@ -70,28 +85,31 @@ pub fn channel_figure(
     let wraps = def.wraps;
     let values = ours.channel(name)?;
     let times = ours.time();
-    let used: Vec<(&ToolData, &[f64])> = tools
-        .iter()
-        .filter(|t| spec.is_none_or(|s| !s.is_excluded(&t.tool, name)))
-        .filter_map(|t| t.column(name).map(|c| (t, c)))
-        .collect();
+    let used = used_tools(tools, name, spec);
     let mut error = Vec::new();
-    let mut band = Vec::new();
+    let mut tool_errors: Vec<Vec<(f64, f64)>> = vec![Vec::new(); used.len()];
     let mut vals = Vec::with_capacity(used.len());
+    let mut each = Vec::with_capacity(used.len());
+    let diff = |a: f64, b: f64| if wraps { wrap_deg(a - b) } else { a - b };
     for (&t, &y) in times.iter().zip(values) {
         vals.clear();
+        each.clear();
         for (td, col) in &used {
-            if let Some(v) = td.sample(col, t, wraps) {
-                vals.push(v);
-            }
+            let v = td.sample(col, t, wraps);
+            each.push(v);
+            vals.extend(v);
         }
-        let Some((median, lo, hi)) = median_spread(&mut vals, wraps) else {
+        let Some((median, _, _)) = median_spread(&mut vals, wraps) else {
             continue;
         };
-        let e = if wraps { wrap_deg(y - median) } else { y - median };
-        error.push((t, e));
-        band.push((t, lo - median, hi - median));
+        error.push((t, diff(y, median)));
+        for (k, v) in each.iter().enumerate() {
+            if let Some(v) = v {
+                tool_errors[k].push((t, diff(*v, median)));
+            }
+        }
     }
+    let label = |td: &ToolData| format!("NASA sim {}", td.tool);
     Some(ChannelFigure {
         channel: name.to_string(),
         unit: def.unit.to_string(),
@@ -99,15 +117,97 @@ pub fn channel_figure(
             label: "aloft".into(),
             pieces: pieces(times.iter().copied().zip(values.iter().copied()), wraps),
         },
+        tool_ids: used.iter().map(|(td, _)| td.tool.clone()).collect(),
         tools: used
             .iter()
             .map(|(td, col)| Curve {
-                label: format!("NASA sim {}", td.tool),
+                label: label(td),
                 pieces: pieces(td.time.iter().copied().zip(col.iter().copied()), wraps),
             })
             .collect(),
-        error,
-        band,
+        error: Curve {
+            label: "aloft − median".into(),
+            pieces: vec![error],
+        },
+        tool_errors: used
+            .iter()
+            .zip(tool_errors)
+            .map(|((td, _), e)| Curve {
+                label: format!("sim {} − median", td.tool),
+                pieces: vec![e],
+            })
+            .collect(),
+    })
+}
+
+/// What a figure shows at one time: aloft's recorded value and every tool's there.
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct Readout {
+    /// Channel name.
+    pub channel: String,
+    /// Unit.
+    pub unit: String,
+    /// The output time nearest the one asked for, s (aloft's values are its recorded ones).
+    pub t: f64,
+    /// aloft's recorded value at `t`.
+    pub aloft: f64,
+    /// Median of the tools at `t` (what the verification compares with), if any reports.
+    pub median: Option<f64>,
+    /// aloft − median.
+    pub error: Option<f64>,
+    /// Each tool's value at `t`, interpolated as the verification does (exact at its samples).
+    pub tools: Vec<ToolValue>,
+}
+
+/// One tool's value in a [`Readout`].
+#[derive(Clone, Debug, PartialEq, serde::Serialize)]
+pub struct ToolValue {
+    /// Tool number.
+    pub tool: String,
+    /// Value at the readout's time (`None` outside the tool's time span).
+    pub value: Option<f64>,
+}
+
+/// The values of channel `name` at the output time nearest `t`.
+#[must_use]
+pub fn readout(
+    ours: &Recorder,
+    tools: &[ToolData],
+    name: &str,
+    spec: Option<&VerificationSpec>,
+    t: f64,
+) -> Option<Readout> {
+    let def = channel(name)?;
+    let values = ours.channel(name)?;
+    let times = ours.time();
+    if times.is_empty() || !t.is_finite() {
+        return None;
+    }
+    let i = times.partition_point(|&x| x < t);
+    let i = match (i.checked_sub(1), times.get(i)) {
+        (Some(j), Some(&after)) if t - times[j] <= after - t => j,
+        (Some(j), None) => j,
+        _ => i,
+    };
+    let (t, aloft) = (times[i], values[i]);
+    let used = used_tools(tools, name, spec);
+    let tool_values: Vec<ToolValue> = used
+        .iter()
+        .map(|(td, col)| ToolValue {
+            tool: td.tool.clone(),
+            value: td.sample(col, t, def.wraps),
+        })
+        .collect();
+    let mut vals: Vec<f64> = tool_values.iter().filter_map(|v| v.value).collect();
+    let median = median_spread(&mut vals, def.wraps).map(|m| m.0);
+    Some(Readout {
+        channel: name.to_string(),
+        unit: def.unit.to_string(),
+        t,
+        aloft,
+        median,
+        error: median.map(|m| if def.wraps { wrap_deg(aloft - m) } else { aloft - m }),
+        tools: tool_values,
     })
 }
 
@@ -116,26 +216,38 @@ pub fn channel_figure(
 pub struct TrackFigure {
     /// aloft's track (x = longitude, y = latitude, degrees).
     pub ours: Curve,
+    /// The tool number of each entry of `tools`.
+    pub tool_ids: Vec<String>,
     /// Each tool's track.
     pub tools: Vec<Curve>,
 }
 
-/// The ground track of a run and the tools that report latitude and longitude.
+/// The ground track of a run and the tools that report latitude and longitude. A track that
+/// crosses the date line is split there instead of drawn across the map.
 #[must_use]
 pub fn ground_track(ours: &Recorder, tools: &[ToolData]) -> Option<TrackFigure> {
-    let track = |lon: &[f64], lat: &[f64]| pieces(lon.iter().copied().zip(lat.iter().copied()), false);
+    let track = |lon: &[f64], lat: &[f64]| pieces(lon.iter().copied().zip(lat.iter().copied()).map(|(x, y)| (y, x)), true)
+        .into_iter()
+        .map(|p| p.into_iter().map(|(y, x)| (x, y)).collect())
+        .collect();
+    let with_track: Vec<&ToolData> = tools
+        .iter()
+        .filter(|t| t.column("longitude_deg").is_some() && t.column("latitude_deg").is_some())
+        .collect();
     Some(TrackFigure {
         ours: Curve {
             label: "aloft".into(),
             pieces: track(ours.channel("longitude_deg")?, ours.channel("latitude_deg")?),
         },
-        tools: tools
+        tool_ids: with_track.iter().map(|t| t.tool.clone()).collect(),
+        tools: with_track
             .iter()
-            .filter_map(|t| {
-                Some(Curve {
-                    label: format!("NASA sim {}", t.tool),
-                    pieces: track(t.column("longitude_deg")?, t.column("latitude_deg")?),
-                })
+            .map(|t| Curve {
+                label: format!("NASA sim {}", t.tool),
+                pieces: track(
+                    t.column("longitude_deg").unwrap_or_default(),
+                    t.column("latitude_deg").unwrap_or_default(),
+                ),
             })
             .collect(),
     })
@@ -157,16 +269,66 @@ impl Style {
     }
 }
 
-/// aloft's colour, and the tools' palette.
+/// What part of a figure to show, and what to mark on it.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct View {
+    /// Time window (t0, t1), s; `None`: the whole run.
+    pub window: Option<(f64, f64)>,
+    /// Tool numbers not to draw.
+    pub hidden: Vec<String>,
+    /// A time to mark with a vertical line and a dot on each curve.
+    pub cursor: Option<f64>,
+    /// A time span being selected (drag to zoom), shaded.
+    pub selection: Option<(f64, f64)>,
+}
+
+/// Where a chart's plotting area sits on the canvas, in backend pixels, and what it spans,
+/// so a user interface can turn a pointer position into a time.
+#[derive(Clone, Copy, Debug, Default, PartialEq, serde::Serialize)]
+pub struct Layout {
+    /// Left edge of the plotting area.
+    pub left: f64,
+    /// Right edge.
+    pub right: f64,
+    /// Top edge.
+    pub top: f64,
+    /// Bottom edge.
+    pub bottom: f64,
+    /// The x value at the left edge (time, s, or longitude).
+    pub x0: f64,
+    /// The x value at the right edge.
+    pub x1: f64,
+    /// The y value at the bottom edge.
+    pub y0: f64,
+    /// The y value at the top edge.
+    pub y1: f64,
+}
+
+/// aloft's colour (drawn wide and translucent, under the tools), and the tools' palette
+/// (distinct for colour-blind readers first: the Okabe–Ito colours).
 const OURS: RGBColor = RGBColor(0xd6, 0x27, 0x28);
-const PALETTE: [RGBColor; 6] = [
-    RGBColor(0x1f, 0x77, 0xb4),
-    RGBColor(0x2c, 0xa0, 0x2c),
-    RGBColor(0x94, 0x67, 0xbd),
-    RGBColor(0x8c, 0x56, 0x4b),
-    RGBColor(0xe3, 0x77, 0xc2),
-    RGBColor(0x17, 0xbe, 0xcf),
+const PALETTE: [RGBColor; 7] = [
+    RGBColor(0x00, 0x72, 0xb2),
+    RGBColor(0xe6, 0x9f, 0x00),
+    RGBColor(0x00, 0x9e, 0x73),
+    RGBColor(0xcc, 0x79, 0xa7),
+    RGBColor(0x56, 0xb4, 0xe9),
+    RGBColor(0x44, 0x44, 0x44),
+    RGBColor(0xd5, 0x5e, 0x00),
 ];
+
+/// The colour of tool `id` (`"01"` .. `"06"`): fixed per tool, so a tool has the same colour
+/// on every figure and in the page's toggles.
+#[must_use]
+pub fn tool_colour(id: &str) -> (u8, u8, u8) {
+    let c = PALETTE[id.parse::<usize>().unwrap_or(0) % PALETTE.len()];
+    (c.0, c.1, c.2)
+}
+
+fn colour(id: &str) -> RGBColor {
+    let (r, g, b) = tool_colour(id);
+    RGBColor(r, g, b)
+}
 
 /// Range of a set of values with a 5 % margin, never narrower than 1e-9 of the values'
 /// magnitude (nor than 1e-9 absolute): a channel constant to roundoff plots as a flat line,
@@ -197,14 +359,43 @@ fn tick_label(v: f64, span: f64) -> String {
     format!("{v:.decimals$}")
 }
 
-fn bounds<'a>(curves: impl Iterator<Item = &'a Curve>) -> (f64, f64, f64, f64) {
+/// x and y bounds of the points of `curves` whose x lies in `window`.
+fn bounds<'a>(curves: impl Iterator<Item = &'a Curve>, window: Option<(f64, f64)>) -> (f64, f64, f64, f64) {
     let mut b = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
     for c in curves {
         for p in c.pieces.iter().flatten() {
+            if window.is_some_and(|(a, z)| p.0 < a || p.0 > z) {
+                continue;
+            }
             b = (b.0.min(p.0), b.1.max(p.0), b.2.min(p.1), b.3.max(p.1));
         }
     }
     b
+}
+
+/// The pieces of a curve inside a time window (every point, when there is none).
+fn clip(curve: &Curve, window: Option<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
+    match window {
+        None => curve.pieces.clone(),
+        Some((a, z)) => curve
+            .pieces
+            .iter()
+            .map(|p| p.iter().copied().filter(|q| q.0 >= a && q.0 <= z).collect::<Vec<_>>())
+            .filter(|p| !p.is_empty())
+            .collect(),
+    }
+}
+
+/// The value of a curve at time `t` (linear between its points), for the cursor's dots.
+fn value_at(curve: &Curve, t: f64) -> Option<f64> {
+    curve.pieces.iter().find_map(|p| {
+        let i = p.partition_point(|q| q.0 < t);
+        match (i.checked_sub(1).map(|j| p[j]), p.get(i)) {
+            (_, Some(&(x, y))) if x == t => Some(y),
+            (Some((x0, y0)), Some(&(x1, y1))) if x1 > x0 => Some(y0 + (y1 - y0) * (t - x0) / (x1 - x0)),
+            _ => None,
+        }
+    })
 }
 
 type DrawResult = Result<(), String>;
@@ -214,153 +405,265 @@ fn err<E: std::fmt::Debug>(e: E) -> String {
     format!("drawing failed: {e:?}")
 }
 
+/// One legend entry: its label, colour, and whether it is aloft's (wide) line.
+struct Entry {
+    label: String,
+    colour: RGBColor,
+    ours: bool,
+}
+
+/// Average advance of a character of the 11 px sans-serif label font, in CSS pixels. Legend
+/// rows are laid out with it instead of measured text, so the layout is the same on every
+/// backend (and needs no font natively).
+const CHAR_WIDTH: f64 = 6.4;
+
+/// Lay legend entries out in rows across `width` backend pixels: each row's entries with
+/// their x offsets.
+fn legend_rows(entries: &[Entry], width: f64, style: &Style) -> Vec<Vec<(f64, usize)>> {
+    let mut rows: Vec<Vec<(f64, usize)>> = vec![Vec::new()];
+    let mut x = 0.0;
+    for (i, e) in entries.iter().enumerate() {
+        let w = style.font(26.0 + CHAR_WIDTH * e.label.chars().count() as f64 + 14.0);
+        if x > 0.0 && x + w > width {
+            rows.push(Vec::new());
+            x = 0.0;
+        }
+        rows.last_mut().expect("never empty").push((x, i));
+        x += w;
+    }
+    rows
+}
+
+/// Draw a title and a legend strip at the top of `area`, and return the area below it.
+fn header<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    entries: &[Entry],
+    style: &Style,
+) -> Result<DrawingArea<DB, Shift>, String> {
+    let (w, _) = area.dim_in_pixel();
+    let pad = style.font(8.0);
+    let row_h = style.font(17.0);
+    let title_font = ("sans-serif", style.font(13.5)).into_font().style(FontStyle::Bold);
+    area.draw(&Text::new(title.to_string(), (pad as i32, style.font(5.0) as i32), title_font))
+        .map_err(err)?;
+    let rows = legend_rows(entries, f64::from(w) - 2.0 * pad, style);
+    let top = style.font(24.0);
+    let font = ("sans-serif", style.font(11.5)).into_font();
+    for (r, row) in rows.iter().enumerate() {
+        let y = top + row_h * r as f64 + row_h / 2.0;
+        for &(x, i) in row {
+            let e = &entries[i];
+            let x0 = (pad + x) as i32;
+            let swatch = if e.ours {
+                e.colour.mix(0.45).stroke_width(style.px(4.0))
+            } else {
+                e.colour.stroke_width(style.px(1.6))
+            };
+            area.draw(&PathElement::new(vec![(x0, y as i32), (x0 + style.px(20.0) as i32, y as i32)], swatch))
+                .map_err(err)?;
+            area.draw(&Text::new(
+                e.label.clone(),
+                (x0 + style.px(25.0) as i32, (y - style.font(7.0)) as i32),
+                font.clone().color(&RGBColor(0x33, 0x33, 0x33)),
+            ))
+            .map_err(err)?;
+        }
+    }
+    let used = (top + row_h * rows.len() as f64 + style.font(2.0)) as u32;
+    Ok(area.split_vertically(used).1)
+}
+
 /// A chart on `area` over the given (already padded) ranges, with its axes and grid drawn.
 fn chart<'a, DB: DrawingBackend + 'a>(
     area: &'a DrawingArea<DB, Shift>,
-    title: Option<&str>,
     (x0, x1): (f64, f64),
     (y0, y1): (f64, f64),
     (x_desc, y_desc): (&str, &str),
     style: &Style,
 ) -> Result<Chart<'a, DB>, String> {
-    let mut builder = ChartBuilder::on(area);
-    if let Some(title) = title {
-        builder.caption(title, ("sans-serif", style.font(15.0)));
-    }
-    let mut chart = builder
-        .margin(style.px(6.0))
-        .x_label_area_size(style.px(34.0))
-        .y_label_area_size(style.px(96.0))
+    let (xs, ys) = (x1 - x0, y1 - y0);
+    // The y labels' width from the longest label the axis can get, not a fixed margin.
+    let longest = [y0, y1, 0.5 * (y0 + y1), y0 + 0.1 * ys, y1 - 0.1 * ys]
+        .iter()
+        .map(|v| tick_label(*v, ys).chars().count())
+        .max()
+        .unwrap_or(4);
+    let y_area = style.font(22.0 + 6.6 * longest as f64);
+    let mut chart = ChartBuilder::on(area)
+        .margin_right(style.px(14.0))
+        .margin_left(style.px(4.0))
+        .margin_top(style.px(4.0))
+        .margin_bottom(style.px(2.0))
+        .x_label_area_size(style.px(36.0))
+        .y_label_area_size(y_area as u32)
         .build_cartesian_2d(x0..x1, y0..y1)
         .map_err(err)?;
-    let (xs, ys) = (x1 - x0, y1 - y0);
     chart
         .configure_mesh()
         .x_desc(x_desc)
         .y_desc(y_desc)
+        .x_labels(6)
+        .y_labels(6)
         .x_label_formatter(&|v| tick_label(*v, xs))
         .y_label_formatter(&|v| tick_label(*v, ys))
         .label_style(("sans-serif", style.font(11.0)))
-        .axis_desc_style(("sans-serif", style.font(12.0)))
-        .light_line_style(RGBColor(0xee, 0xee, 0xee))
+        .axis_desc_style(("sans-serif", style.font(11.5)))
+        .light_line_style(RGBColor(0xf0, 0xf0, 0xf0))
+        .bold_line_style(RGBColor(0xdd, 0xdd, 0xdd))
         .draw()
         .map_err(err)?;
     Ok(chart)
 }
 
-/// The legend of every labelled series, drawn last.
-fn legend<'a, DB: DrawingBackend + 'a>(
+fn draw_pieces<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
-    position: SeriesLabelPosition,
-    style: &Style,
-) -> DrawResult {
-    chart
-        .configure_series_labels()
-        .position(position)
-        .label_font(("sans-serif", style.font(11.0)))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(0xbb, 0xbb, 0xbb))
-        .draw()
-        .map_err(err)
-}
-
-/// A curve's pieces as line series, the first of them labelled for the legend.
-fn line<'a, DB: DrawingBackend + 'a>(
-    chart: &mut Chart<'a, DB>,
-    curve: &Curve,
+    pieces: &[Vec<(f64, f64)>],
     style: ShapeStyle,
 ) -> DrawResult {
-    for (k, piece) in curve.pieces.iter().enumerate() {
-        let series = chart
+    for piece in pieces {
+        chart
             .draw_series(LineSeries::new(piece.iter().copied(), style))
             .map_err(err)?;
-        if k == 0 {
-            series
-                .label(curve.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-        }
     }
     Ok(())
 }
 
-/// A chart of every tool's curve and aloft's on top of them, with its legend.
-fn draw_curves<'a, DB: DrawingBackend + 'a>(
-    area: &'a DrawingArea<DB, Shift>,
-    title: &str,
-    descs: (&str, &str),
-    ours: &Curve,
-    tools: &[Curve],
-    style: &Style,
-) -> Result<Chart<'a, DB>, String> {
-    let (x0, x1, y0, y1) = bounds(tools.iter().chain(std::iter::once(ours)));
-    let mut chart = chart(area, Some(title), padded(x0, x1), padded(y0, y1), descs, style)?;
-    for (i, c) in tools.iter().enumerate() {
-        line(
-            &mut chart,
-            c,
-            PALETTE[i % PALETTE.len()].stroke_width(style.px(1.5)),
-        )?;
+fn layout<DB: DrawingBackend>(chart: &Chart<'_, DB>, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Layout {
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    Layout {
+        left: f64::from(xr.start),
+        right: f64::from(xr.end),
+        top: f64::from(yr.start),
+        bottom: f64::from(yr.end),
+        x0,
+        x1,
+        y0,
+        y1,
     }
-    line(&mut chart, ours, OURS.stroke_width(style.px(2.0)))?;
-    legend(&mut chart, SeriesLabelPosition::UpperRight, style)?;
-    Ok(chart)
 }
 
-/// Draw a channel figure: the channel against time on top, aloft's error against the NASA
-/// median with the tools' envelope as a band below.
+/// The selection shading and the cursor's line and dots.
+fn marks<'a, DB: DrawingBackend + 'a>(
+    chart: &mut Chart<'a, DB>,
+    view: &View,
+    (y0, y1): (f64, f64),
+    curves: &[(&Curve, RGBColor)],
+    style: &Style,
+) -> DrawResult {
+    if let Some((a, b)) = view.selection {
+        let shade = RGBColor(0x33, 0x66, 0xcc).mix(0.15).filled();
+        chart
+            .draw_series(std::iter::once(Rectangle::new([(a.min(b), y0), (a.max(b), y1)], shade)))
+            .map_err(err)?;
+    }
+    if let Some(t) = view.cursor {
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                vec![(t, y0), (t, y1)],
+                RGBColor(0x55, 0x55, 0x55).stroke_width(style.px(1.0)),
+            )))
+            .map_err(err)?;
+        let r = style.px(3.5) as i32;
+        let dots: Vec<_> = curves
+            .iter()
+            .filter_map(|(c, col)| value_at(c, t).map(|y| Circle::new((t, y), r, col.filled())))
+            .collect();
+        chart.draw_series(dots).map_err(err)?;
+    }
+    Ok(())
+}
+
+/// The x range of a time figure: the view's window, else the span of the data.
+fn x_range(view: &View, data: (f64, f64)) -> (f64, f64) {
+    match view.window {
+        Some((a, b)) if b > a => (a, b),
+        _ if data.1 > data.0 => data,
+        _ => padded(data.0, data.1),
+    }
+}
+
+/// Draw a channel against time: each visible NASA tool thin and in its own colour on top of
+/// aloft's wide translucent line, so every tool stays visible; the legend in a strip above
+/// the plotting area. Returns where the plotting area is.
 ///
 /// # Errors
 /// The backend's drawing error, as text.
-pub fn draw_channel<DB: DrawingBackend>(
+pub fn draw_values<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &ChannelFigure,
     style: &Style,
-) -> DrawResult {
+    view: &View,
+) -> Result<Layout, String> {
     area.fill(&WHITE).map_err(err)?;
-    let (_, h) = area.dim_in_pixel();
-    let (top, bottom) = area.split_vertically((f64::from(h) * 0.62) as u32);
-    let y_desc = format!("{} ({})", fig.channel, fig.unit);
-    draw_curves(
-        &top,
-        &fig.channel,
-        ("time (s)", &y_desc),
-        &fig.ours,
-        &fig.tools,
-        style,
-    )?;
-
-    let times = padded(
-        fig.error.first().map_or(0.0, |p| p.0),
-        fig.error.last().map_or(1.0, |p| p.0),
-    );
-    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-    for (&(_, e), &(_, a, b)) in fig.error.iter().zip(&fig.band) {
-        lo = lo.min(e).min(a);
-        hi = hi.max(e).max(b);
-    }
-    let e_desc = format!("aloft − median ({})", fig.unit);
-    let mut chart = chart(&bottom, None, times, padded(lo, hi), ("time (s)", &e_desc), style)?;
-    if fig.error.is_empty() {
-        return Ok(());
-    }
-    let band = RGBColor(0x1f, 0x77, 0xb4).mix(0.25).filled();
-    let polygon: Vec<(f64, f64)> = fig
-        .band
+    let visible: Vec<(&String, &Curve)> = fig
+        .tool_ids
         .iter()
-        .map(|&(t, _, b)| (t, b))
-        .chain(fig.band.iter().rev().map(|&(t, a, _)| (t, a)))
+        .zip(&fig.tools)
+        .filter(|(id, _)| !view.hidden.contains(id))
         .collect();
+    let mut entries = vec![Entry { label: "aloft".into(), colour: OURS, ours: true }];
+    entries.extend(visible.iter().map(|(id, c)| Entry { label: c.label.clone(), colour: colour(id), ours: false }));
+    let body = header(area, &format!("{} ({})", fig.channel, fig.unit), &entries, style)?;
+    let curves = || visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours));
+    let full = bounds(curves(), None);
+    let xs = x_range(view, (full.0, full.1));
+    let (_, _, lo, hi) = bounds(curves(), Some(xs));
+    let ys = padded(lo, hi);
+    let mut chart = chart(&body, xs, ys, ("time (s)", &fig.unit), style)?;
+    let window = Some(xs);
+    draw_pieces(&mut chart, &clip(&fig.ours, window), OURS.mix(0.45).stroke_width(style.px(4.0)))?;
+    for (id, c) in &visible {
+        draw_pieces(&mut chart, &clip(c, window), colour(id).stroke_width(style.px(1.3)))?;
+    }
+    let mut marked: Vec<(&Curve, RGBColor)> = vec![(&fig.ours, OURS)];
+    marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
+    marks(&mut chart, view, ys, &marked, style)?;
+    Ok(layout(&chart, xs, ys))
+}
+
+/// Draw the differences from the NASA median of a channel: aloft's (red) and each visible
+/// tool's (thin, in its colour), so the spread of the tools and an outlier among them show
+/// at a glance. The median is over every tool, shown or not.
+///
+/// # Errors
+/// The backend's drawing error, as text.
+pub fn draw_errors<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    fig: &ChannelFigure,
+    style: &Style,
+    view: &View,
+) -> Result<Layout, String> {
+    area.fill(&WHITE).map_err(err)?;
+    let visible: Vec<(&String, &Curve)> = fig
+        .tool_ids
+        .iter()
+        .zip(&fig.tool_errors)
+        .filter(|(id, _)| !view.hidden.contains(id))
+        .collect();
+    let mut entries = vec![Entry { label: fig.error.label.clone(), colour: OURS, ours: false }];
+    entries.extend(visible.iter().map(|(id, c)| Entry { label: c.label.clone(), colour: colour(id), ours: false }));
+    let title = format!("{}: difference from the NASA median ({})", fig.channel, fig.unit);
+    let body = header(area, &title, &entries, style)?;
+    let full = bounds(std::iter::once(&fig.ours), None);
+    let xs = x_range(view, (full.0, full.1));
+    let curves = || visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.error));
+    let (_, _, lo, hi) = bounds(curves(), Some(xs));
+    // Zero is always on the axis: the median's own line.
+    let ys = padded(lo.min(0.0), hi.max(0.0));
+    let mut chart = chart(&body, xs, ys, ("time (s)", &fig.unit), style)?;
     chart
-        .draw_series(std::iter::once(Polygon::new(polygon, band)))
-        .map_err(err)?
-        .label("NASA envelope (min..max of the tools − median)")
-        .legend(move |(x, y)| Rectangle::new([(x, y - 4), (x + 18, y + 4)], band));
-    let error = Curve {
-        label: "aloft − NASA median".into(),
-        pieces: vec![fig.error.clone()],
-    };
-    line(&mut chart, &error, OURS.stroke_width(style.px(2.0)))?;
-    legend(&mut chart, SeriesLabelPosition::UpperLeft, style)
+        .draw_series(std::iter::once(PathElement::new(vec![(xs.0, 0.0), (xs.1, 0.0)], BLACK.mix(0.4).stroke_width(style.px(1.0)))))
+        .map_err(err)?;
+    let window = Some(xs);
+    for (id, c) in &visible {
+        draw_pieces(&mut chart, &clip(c, window), colour(id).stroke_width(style.px(1.3)))?;
+    }
+    draw_pieces(&mut chart, &clip(&fig.error, window), OURS.stroke_width(style.px(2.0)))?;
+    let mut marked: Vec<(&Curve, RGBColor)> = vec![(&fig.error, OURS)];
+    marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
+    marks(&mut chart, view, ys, &marked, style)?;
+    Ok(layout(&chart, xs, ys))
 }
 
 /// Draw a ground track (longitude against latitude), with aloft's start (circle) and end
@@ -372,22 +675,36 @@ pub fn draw_track<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     fig: &TrackFigure,
     style: &Style,
-) -> DrawResult {
+    hidden: &[String],
+) -> Result<Layout, String> {
     area.fill(&WHITE).map_err(err)?;
-    let descs = ("longitude (deg)", "latitude (deg)");
-    let mut chart = draw_curves(area, "ground track", descs, &fig.ours, &fig.tools, style)?;
+    let visible: Vec<(&String, &Curve)> = fig
+        .tool_ids
+        .iter()
+        .zip(&fig.tools)
+        .filter(|(id, _)| !hidden.contains(id))
+        .collect();
+    let mut entries = vec![Entry { label: "aloft (○ start, ● end)".into(), colour: OURS, ours: true }];
+    entries.extend(visible.iter().map(|(id, c)| Entry { label: c.label.clone(), colour: colour(id), ours: false }));
+    let body = header(area, "ground track", &entries, style)?;
+    let (x0, x1, y0, y1) = bounds(visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours)), None);
+    let (xs, ys) = (padded(x0, x1), padded(y0, y1));
+    let mut chart = chart(&body, xs, ys, ("longitude (deg)", "latitude (deg)"), style)?;
+    draw_pieces(&mut chart, &fig.ours.pieces, OURS.mix(0.45).stroke_width(style.px(4.0)))?;
+    for (id, c) in &visible {
+        draw_pieces(&mut chart, &c.pieces, colour(id).stroke_width(style.px(1.3)))?;
+    }
     let points: Vec<(f64, f64)> = fig.ours.pieces.iter().flatten().copied().collect();
-    let (Some(&first), Some(&last)) = (points.first(), points.last()) else {
-        return Ok(());
-    };
-    let r = style.px(5.0) as i32;
-    chart
-        .draw_series([
-            Circle::new(first, r, OURS.stroke_width(style.px(2.0))),
-            Circle::new(last, r, OURS.filled()),
-        ])
-        .map_err(err)?;
-    Ok(())
+    if let (Some(&first), Some(&last)) = (points.first(), points.last()) {
+        let r = style.px(5.0) as i32;
+        chart
+            .draw_series([
+                Circle::new(first, r, OURS.stroke_width(style.px(2.0))),
+                Circle::new(last, r, OURS.filled()),
+            ])
+            .map_err(err)?;
+    }
+    Ok(layout(&chart, xs, ys))
 }
 
 #[cfg(test)]
@@ -426,14 +743,67 @@ mod tests {
         let tools = [mk("01", 1.0), mk("02", 2.0), mk("03", 6.0)];
         let f = channel_figure(rec, &tools, "altitudeMsl_ft", None).unwrap();
         assert_eq!(f.tools.len(), 3);
-        assert_eq!(f.error.len(), rec.len());
-        for (&(_, e), &(_, lo, hi)) in f.error.iter().zip(&f.band) {
-            assert!((e + 2.0).abs() < 1e-9 && (lo + 1.0).abs() < 1e-9 && (hi - 4.0).abs() < 1e-9);
+        let error = &f.error.pieces[0];
+        assert_eq!(error.len(), rec.len());
+        // Median of (+1, +2, +6) is +2: aloft is 2 below it, the tools −1, 0 and +4 off it.
+        for (k, off) in [-1.0, 0.0, 4.0].into_iter().enumerate() {
+            let e = &f.tool_errors[k].pieces[0];
+            assert_eq!(e.len(), rec.len());
+            assert!(e.iter().all(|&(_, d)| (d - off).abs() < 1e-9), "tool {k}");
         }
+        assert!(error.iter().all(|&(_, e)| (e + 2.0).abs() < 1e-9));
+        assert_eq!(f.tool_ids, ["01", "02", "03"]);
         assert!(
             ground_track(rec, &tools).unwrap().tools.is_empty(),
             "these tools have no lat/lon"
         );
+
+        // The readout snaps to the nearest output time and reports the recorded values.
+        let alt = rec.channel("altitudeMsl_ft").unwrap();
+        let (t5, t6) = (rec.time()[5], rec.time()[6]);
+        let r = readout(rec, &tools, "altitudeMsl_ft", None, t5 + 0.4 * (t6 - t5)).unwrap();
+        assert_eq!(r.t, t5);
+        assert_eq!(r.aloft, alt[5]);
+        assert_eq!(r.tools.iter().map(|v| v.value.unwrap()).collect::<Vec<_>>(), [alt[5] + 1.0, alt[5] + 2.0, alt[5] + 6.0]);
+        assert_eq!(r.median, Some(alt[5] + 2.0));
+        assert_eq!(readout(rec, &tools, "altitudeMsl_ft", None, t5 + 0.6 * (t6 - t5)).unwrap().t, t6);
+        assert_eq!(readout(rec, &tools, "altitudeMsl_ft", None, -5.0).unwrap().t, 0.0);
+        assert_eq!(readout(rec, &tools, "altitudeMsl_ft", None, 1e9).unwrap().t, *rec.time().last().unwrap());
+        assert!(readout(rec, &tools, "altitudeMsl_ft", None, f64::NAN).is_none());
+        assert!(readout(rec, &tools, "no_such_channel", None, 0.0).is_none());
+    }
+
+    #[test]
+    fn windows_clip_curves_and_the_cursor_reads_between_points() {
+        let c = Curve { label: "c".into(), pieces: vec![vec![(0.0, 0.0), (1.0, 10.0), (2.0, 20.0)], vec![(3.0, -5.0)]] };
+        assert_eq!(clip(&c, Some((0.5, 2.5))), vec![vec![(1.0, 10.0), (2.0, 20.0)]]);
+        assert_eq!(clip(&c, None), c.pieces);
+        assert_eq!(value_at(&c, 1.5), Some(15.0));
+        assert_eq!(value_at(&c, 2.0), Some(20.0));
+        assert_eq!(value_at(&c, 2.5), None);
+        assert_eq!(bounds(std::iter::once(&c), Some((0.5, 1.5))), (1.0, 1.0, 10.0, 10.0));
+    }
+
+    #[test]
+    fn legend_rows_wrap_to_the_width() {
+        let e = |l: &str| Entry { label: l.into(), colour: OURS, ours: false };
+        let entries: Vec<Entry> = ["aloft", "NASA sim 01", "NASA sim 02", "NASA sim 03", "NASA sim 04"].map(e).into();
+        let style = Style { scale: 1.0 };
+        assert_eq!(legend_rows(&entries, 2000.0, &style).len(), 1);
+        let narrow = legend_rows(&entries, 300.0, &style);
+        assert!(narrow.len() >= 2 && narrow.iter().all(|r| !r.is_empty()));
+        assert_eq!(narrow.iter().map(Vec::len).sum::<usize>(), entries.len());
+    }
+
+    #[test]
+    fn every_tool_has_its_own_colour() {
+        let ids = ["01", "02", "03", "04", "05", "06"];
+        for (i, a) in ids.iter().enumerate() {
+            for b in &ids[..i] {
+                assert_ne!(tool_colour(a), tool_colour(b));
+            }
+            assert_ne!(tool_colour(a), (OURS.0, OURS.1, OURS.2));
+        }
     }
 
     #[test]

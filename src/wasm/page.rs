@@ -6,21 +6,85 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use super::convert::{files, model_files, string_arg, to_js};
+use super::convert::{files, model_files, string_arg, to_js, to_json};
 use super::{js_error, now_ms};
 use crate::check::{self, CaseReport, DataReport, ToolData, VerificationSpec};
-use crate::plot::{channel_figure, draw_channel, draw_track, ground_track, Style};
+use crate::plot::{self, channel_figure, ground_track, ChannelFigure, Layout, Style, View};
 use crate::sim::{Recorder, Simulation};
 
-/// A check-case run in wasm, verified against the NASA files given (if any), ready to draw.
+/// A run in wasm, ready to draw: a check-case verified against the NASA files given (if
+/// any), or any scenario (an edited case) on its own.
 #[wasm_bindgen]
 pub struct CaseView {
     sim: Simulation,
-    spec: VerificationSpec,
+    spec: Option<VerificationSpec>,
     tools: Vec<ToolData>,
-    report: CaseReport,
+    report: Option<CaseReport>,
+    notices: Vec<String>,
     run_ms: f64,
     verify_ms: f64,
+}
+
+/// What `drawValues`, `drawErrors` and `drawTrack` take as their view (all optional).
+#[derive(serde::Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct ViewArg {
+    window: Option<[f64; 2]>,
+    hidden: Option<Vec<String>>,
+    cursor: Option<f64>,
+    selection: Option<[f64; 2]>,
+}
+
+fn view_arg(v: &JsValue) -> Result<View, JsError> {
+    if v.is_undefined() || v.is_null() {
+        return Ok(View::default());
+    }
+    let value = to_json(v, "view").map_err(js_error)?;
+    let a: ViewArg = serde_json::from_value(value).map_err(|e| JsError::new(&format!("view: {e}")))?;
+    let finite = |x: f64, what: &str| {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(JsError::new(&format!("view.{what} must be a finite number of seconds, got {x}")))
+        }
+    };
+    let window = match a.window {
+        Some([t0, t1]) => {
+            let (t0, t1) = (finite(t0, "window")?, finite(t1, "window")?);
+            if t1 <= t0 {
+                return Err(JsError::new(&format!("view.window must be [t0, t1] with t0 < t1, got [{t0}, {t1}]")));
+            }
+            Some((t0, t1))
+        }
+        None => None,
+    };
+    Ok(View {
+        window,
+        hidden: a.hidden.unwrap_or_default(),
+        cursor: a.cursor.map(|t| finite(t, "cursor")).transpose()?,
+        selection: match a.selection {
+            Some([x, y]) => Some((finite(x, "selection")?, finite(y, "selection")?)),
+            None => None,
+        },
+    })
+}
+
+/// The files that read, and a notice for each that does not: a damaged reference file
+/// leaves its tool out of the comparison instead of failing the whole case.
+fn readable(spec: &VerificationSpec, given: Vec<(String, String)>) -> (Vec<ToolData>, Vec<String>, Vec<String>) {
+    let mut reduced = spec.clone();
+    reduced.files.clear();
+    let (mut tools, mut bad, mut notices) = (Vec::new(), Vec::new(), Vec::new());
+    for (name, text) in given {
+        match check::vet(&reduced, &[(name.clone(), text)]) {
+            Ok((t, _)) => tools.extend(t),
+            Err(e) => {
+                notices.push(format!("{name} could not be read and is left out: {e}"));
+                bad.push(name);
+            }
+        }
+    }
+    (tools, bad, notices)
 }
 
 #[wasm_bindgen]
@@ -31,7 +95,9 @@ impl CaseView {
     /// `vetted` is what `aloft web-data` found when it checked NASA's original files against
     /// the case's SHA-256 pins (the page's files are reduced copies of the ones that matched,
     /// so their own bytes cannot match the pins); without it the files are checked against
-    /// the pins here, as `verifyCase` does.
+    /// the pins here, as `verifyCase` does. With `vetted`, a vetted file that is not given
+    /// (it failed to download) or does not read is left out: the case is verified against the
+    /// tools that remain, reported `incomplete`, and `notices` names what is missing.
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
@@ -43,20 +109,29 @@ impl CaseView {
         let files = files(&tool_files, &id)?;
         let models = model_files(&models, "CaseView: models")?;
         let case = check::case(&id, &models).map_err(js_error)?;
+        let mut notices = Vec::new();
         let (tools, data) = if vetted.is_undefined() || vetted.is_null() {
             check::vet(&case.spec, &files).map_err(js_error)?
         } else {
-            let value = super::convert::to_json(&vetted, "vetted").map_err(js_error)?;
-            let data: DataReport =
+            let value = to_json(&vetted, "vetted").map_err(js_error)?;
+            let mut data: DataReport =
                 serde_json::from_value(value).map_err(|e| JsError::new(&format!("CaseView: vetted: {e}")))?;
-            let mut reduced = case.spec.clone();
-            reduced.files.clear();
-            let (tools, _) = check::vet(&reduced, &files).map_err(js_error)?;
+            let given: Vec<String> = files.iter().map(|f| f.0.clone()).collect();
+            let (tools, bad, read_notices) = readable(&case.spec, files);
+            notices = read_notices;
+            let absent: Vec<String> =
+                data.used.iter().filter(|f| !given.contains(f) || bad.contains(f)).cloned().collect();
+            for f in &absent {
+                if !given.contains(f) {
+                    notices.push(format!("{f} did not load and is left out"));
+                }
+            }
+            data.used.retain(|f| !absent.contains(f));
+            data.missing.extend(absent);
             (tools, data)
         };
-        let scenario = case.scenario;
         let t0 = now_ms();
-        let mut sim = Simulation::new(scenario).map_err(js_error)?;
+        let mut sim = Simulation::new(case.scenario).map_err(js_error)?;
         sim.run().map_err(js_error)?;
         let run_ms = now_ms() - t0;
         let t1 = now_ms();
@@ -65,18 +140,75 @@ impl CaseView {
         let verify_ms = now_ms() - t1;
         Ok(Self {
             sim,
-            spec: case.spec,
+            spec: Some(case.spec),
             tools,
-            report,
+            report: Some(report),
+            notices,
             run_ms,
             verify_ms,
         })
     }
 
-    /// The verification report (status `no-data` without files).
-    #[wasm_bindgen(unchecked_return_type = "CaseReport")]
+    /// Run any scenario (the same schema as `Simulation`, for example an edited case) on its
+    /// own: no NASA data, no verification.
+    #[wasm_bindgen(js_name = fromScenario)]
+    pub fn from_scenario(
+        #[wasm_bindgen(unchecked_param_type = "Scenario")] scenario: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ModelFiles | undefined")] models: JsValue,
+    ) -> Result<CaseView, JsError> {
+        let files = if models.is_undefined() || models.is_null() {
+            None
+        } else {
+            Some(wasm_bindgen::JsCast::unchecked_into(models))
+        };
+        let scenario = super::simulation::scenario_from_js(&scenario, files, "fromScenario")?;
+        let t0 = now_ms();
+        let mut sim = Simulation::new(scenario).map_err(js_error)?;
+        sim.run().map_err(js_error)?;
+        Ok(Self {
+            sim,
+            spec: None,
+            tools: Vec::new(),
+            report: None,
+            notices: Vec::new(),
+            run_ms: now_ms() - t0,
+            verify_ms: 0.0,
+        })
+    }
+
+    /// The verification report (status `no-data` without files; `null` for a scenario run on
+    /// its own).
+    #[wasm_bindgen(unchecked_return_type = "CaseReport | null")]
     pub fn report(&self) -> Result<JsValue, JsError> {
-        to_js(&self.report)
+        match &self.report {
+            Some(r) => to_js(r),
+            None => Ok(JsValue::NULL),
+        }
+    }
+
+    /// Reference files that did not load or did not read, each in a sentence.
+    #[wasm_bindgen(unchecked_return_type = "string[]")]
+    pub fn notices(&self) -> Result<JsValue, JsError> {
+        to_js(&self.notices)
+    }
+
+    /// The NASA tools compared, with the colour each has on every figure (`#rrggbb`).
+    #[wasm_bindgen(unchecked_return_type = "{ id: string; colour: string }[]")]
+    pub fn tools(&self) -> Result<JsValue, JsError> {
+        let list: Vec<serde_json::Value> = self
+            .tools
+            .iter()
+            .map(|t| {
+                let (r, g, b) = plot::tool_colour(&t.tool);
+                serde_json::json!({ "id": t.tool, "colour": format!("#{r:02x}{g:02x}{b:02x}") })
+            })
+            .collect();
+        to_js(&list)
+    }
+
+    /// aloft's run as CSV with NASA's column names (what `aloft run --csv` writes).
+    pub fn csv(&self) -> String {
+        self.recorder().to_csv()
     }
 
     /// Wall-clock time of the simulation run, ms.
@@ -91,10 +223,17 @@ impl CaseView {
         self.verify_ms
     }
 
-    /// Simulated duration, s.
+    /// Simulated duration, s (the end of the run: earlier than the scenario's duration when a
+    /// stop condition ended it).
     #[wasm_bindgen(getter)]
     pub fn duration(&self) -> f64 {
-        self.sim.scenario().duration
+        self.recorder().time().last().copied().unwrap_or(0.0)
+    }
+
+    /// Why the run ended before its duration (`null` when it ran to the end).
+    #[wasm_bindgen(getter, js_name = stopReason)]
+    pub fn stop_reason(&self) -> Option<String> {
+        self.sim.stop().map(|s| s.message.clone())
     }
 
     /// Whether NASA data was given for this case.
@@ -103,34 +242,77 @@ impl CaseView {
         !self.tools.is_empty()
     }
 
-    /// Draw one channel (value and error against the NASA median) on `canvas`, whose
-    /// `width`/`height` are in device pixels; `scale` is device pixels per CSS pixel.
-    #[wasm_bindgen(js_name = drawChannel)]
-    pub fn draw_channel(
+    /// Draw one channel against time (aloft and each NASA tool) on `canvas`, whose
+    /// `width`/`height` are in device pixels; `scale` is device pixels per CSS pixel. `view`
+    /// (optional): `{ window: [t0, t1], hidden: ["03"], cursor: t, selection: [ta, tb] }`.
+    /// Returns the plotting area in CSS pixels and the ranges it spans.
+    #[wasm_bindgen(js_name = drawValues, unchecked_return_type = "Layout")]
+    pub fn draw_values(
         &self,
         #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
         #[wasm_bindgen(unchecked_param_type = "ChannelName")] channel: JsValue,
         scale: f64,
-    ) -> Result<(), JsError> {
-        let channel = string_arg(&channel, "drawChannel: channel")?;
-        let fig = channel_figure(self.recorder(), &self.tools, &channel, Some(&self.spec))
-            .ok_or_else(|| JsError::new(&format!("unknown channel '{channel}'")))?;
+        #[wasm_bindgen(unchecked_param_type = "PlotView | undefined")] view: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let fig = self.figure(&channel, "drawValues")?;
+        let (view, style) = (view_arg(&view)?, style(scale)?);
         let area = backend(canvas)?.into_drawing_area();
-        draw_channel(&area, &fig, &style(scale)?).map_err(|e| JsError::new(&e))?;
-        area.present().map_err(|e| JsError::new(&format!("{e:?}")))
+        let layout = plot::draw_values(&area, &fig, &style, &view).map_err(|e| JsError::new(&e))?;
+        present(&area)?;
+        to_js(&css(layout, scale))
     }
 
-    /// Draw the ground track (longitude against latitude) on `canvas`.
-    #[wasm_bindgen(js_name = drawTrack)]
+    /// Draw one channel's differences from the NASA median (aloft's and each tool's), as
+    /// `drawValues` takes and returns.
+    #[wasm_bindgen(js_name = drawErrors, unchecked_return_type = "Layout")]
+    pub fn draw_errors(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "ChannelName")] channel: JsValue,
+        scale: f64,
+        #[wasm_bindgen(unchecked_param_type = "PlotView | undefined")] view: JsValue,
+    ) -> Result<JsValue, JsError> {
+        let fig = self.figure(&channel, "drawErrors")?;
+        let (view, style) = (view_arg(&view)?, style(scale)?);
+        let area = backend(canvas)?.into_drawing_area();
+        let layout = plot::draw_errors(&area, &fig, &style, &view).map_err(|e| JsError::new(&e))?;
+        present(&area)?;
+        to_js(&css(layout, scale))
+    }
+
+    /// Draw the ground track (longitude against latitude) on `canvas` (`view.hidden` hides
+    /// tools; the time window does not apply).
+    #[wasm_bindgen(js_name = drawTrack, unchecked_return_type = "Layout")]
     pub fn draw_track(
         &self,
         #[wasm_bindgen(unchecked_param_type = "HTMLCanvasElement")] canvas: JsValue,
         scale: f64,
-    ) -> Result<(), JsError> {
+        #[wasm_bindgen(unchecked_param_type = "PlotView | undefined")] view: JsValue,
+    ) -> Result<JsValue, JsError> {
         let fig = ground_track(self.recorder(), &self.tools).ok_or_else(|| JsError::new("no track"))?;
+        let (view, style) = (view_arg(&view)?, style(scale)?);
         let area = backend(canvas)?.into_drawing_area();
-        draw_track(&area, &fig, &style(scale)?).map_err(|e| JsError::new(&e))?;
-        area.present().map_err(|e| JsError::new(&format!("{e:?}")))
+        let layout = plot::draw_track(&area, &fig, &style, &view.hidden).map_err(|e| JsError::new(&e))?;
+        present(&area)?;
+        to_js(&css(layout, scale))
+    }
+
+    /// The values of `channel` at the output time nearest `t`: aloft's recorded value, each
+    /// tool's (interpolated as the verification does), their median and aloft's difference.
+    #[wasm_bindgen(unchecked_return_type = "Readout | null")]
+    pub fn readout(
+        &self,
+        #[wasm_bindgen(unchecked_param_type = "ChannelName")] channel: JsValue,
+        t: f64,
+    ) -> Result<JsValue, JsError> {
+        let channel = string_arg(&channel, "readout: channel")?;
+        if crate::sim::channel(&channel).is_none() {
+            return Err(JsError::new(&format!("readout: unknown channel '{channel}'")));
+        }
+        match plot::readout(self.recorder(), &self.tools, &channel, self.spec.as_ref(), t) {
+            Some(r) => to_js(&r),
+            None => Ok(JsValue::NULL),
+        }
     }
 }
 
@@ -138,6 +320,28 @@ impl CaseView {
     fn recorder(&self) -> &Recorder {
         self.sim.recorder()
     }
+
+    fn figure(&self, channel: &JsValue, what: &str) -> Result<ChannelFigure, JsError> {
+        let channel = string_arg(channel, &format!("{what}: channel"))?;
+        channel_figure(self.recorder(), &self.tools, &channel, self.spec.as_ref()).ok_or_else(|| {
+            JsError::new(&format!("{what}: channel '{channel}' is not one aloft records in this run"))
+        })
+    }
+}
+
+/// A layout in CSS pixels.
+fn css(l: Layout, scale: f64) -> Layout {
+    Layout {
+        left: l.left / scale,
+        right: l.right / scale,
+        top: l.top / scale,
+        bottom: l.bottom / scale,
+        ..l
+    }
+}
+
+fn present(area: &DrawingArea<CanvasBackend, plotters::coord::Shift>) -> Result<(), JsError> {
+    area.present().map_err(|e| JsError::new(&format!("{e:?}")))
 }
 
 fn style(scale: f64) -> Result<Style, JsError> {

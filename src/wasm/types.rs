@@ -338,4 +338,41 @@ export interface Report {
 
 /** NASA tool files of one case: file name (Atmos_<id>_sim_<nn>.csv) to its CSV text. */
 export type ToolFiles = Record<string, string>;
+
+/** What a figure of the web page's `CaseView` shows (every field optional). */
+export interface PlotView {
+  /** Time window [t0, t1], s (default: the whole run). */
+  window?: [number, number];
+  /** Tool numbers ("03") not to draw. */
+  hidden?: string[];
+  /** A time to mark with a line and a dot on each curve. */
+  cursor?: number;
+  /** A time span being selected, shaded. */
+  selection?: [number, number];
+}
+
+/** Where a figure's plotting area is on its canvas (CSS pixels) and what it spans. */
+export interface Layout {
+  left: number; right: number; top: number; bottom: number;
+  /** x at the left and right edges (time, s; longitude on the ground track). */
+  x0: number; x1: number;
+  /** y at the bottom and top edges. */
+  y0: number; y1: number;
+}
+
+/** The values of one channel at one output time. */
+export interface Readout {
+  channel: ChannelName;
+  unit: string;
+  /** The output time nearest the one asked for, s. */
+  t: number;
+  /** aloft's recorded value at t. */
+  aloft: number;
+  /** Median of the tools at t (null: no tool reports then). */
+  median: number | null;
+  /** aloft − median. */
+  error: number | null;
+  /** Each tool's value, interpolated as the verification does (exact at its own samples). */
+  tools: { tool: string; value: number | null }[];
+}
 "#;
