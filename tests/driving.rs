@@ -373,3 +373,26 @@ fn a_batch_steps_each_simulation_as_if_alone() {
     assert!(batch.observe(&mut obs[1..]).is_err());
     assert!(Batch::new(scenario, 0).is_err());
 }
+
+#[test]
+fn time_is_kept_as_the_decimal_times_of_the_grid() {
+    // RK4 at 0.1 s: 6 × 0.1 is 0.6000000000000001 in doubles; the sixth step ends at 0.6.
+    let mut v = cannonball();
+    v["integrator"] = json!({ "method": "rk4", "step": "0.1 s" });
+    let mut s = sim(&v);
+    for k in 1..=300u32 {
+        s.step().unwrap();
+        let decimal: f64 = format!("{}.{}", k / 10, k % 10).parse().unwrap();
+        assert_eq!(s.time(), decimal, "step {k}");
+    }
+    // Recorded times, with either integrator, are the decimal output times.
+    v["integrator"] = json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 });
+    for v in [cannonball(), v] {
+        let mut s = sim(&v);
+        s.run().unwrap();
+        for (k, &t) in s.recorder().time().iter().enumerate() {
+            let decimal: f64 = format!("{}.{}", k / 10, k % 10).parse().unwrap();
+            assert_eq!(t, decimal, "sample {k}");
+        }
+    }
+}

@@ -164,6 +164,9 @@ pub struct Simulation {
     recorder: Recorder,
     /// Index of the next output time `k · output_step` to record.
     next_output: u64,
+    /// The times of the RK4 steps (`k · step`) and of the outputs (`k · output_step`).
+    step_grid: Grid,
+    output_grid: Grid,
     /// Index of the next event of the scenario to apply.
     next_event: usize,
     /// A sample that could not be recorded for lack of memory, recorded first thing when
@@ -219,6 +222,11 @@ impl Simulation {
             stepper,
             recorder,
             next_output: 0,
+            step_grid: Grid::new(match scenario.integrator {
+                IntegratorSpec::Rk4 { step } => step,
+                IntegratorSpec::DormandPrince(_) => scenario.output_step,
+            }),
+            output_grid: Grid::new(scenario.output_step),
             next_event: 0,
             pending_sample: false,
             initial: scenario.initial,
@@ -391,7 +399,7 @@ impl Simulation {
         self.recorder = Recorder::with(&self.model.vehicle, spec);
         self.scenario.record = spec.clone();
         self.next_output = (self.t / self.scenario.output_step).floor() as u64;
-        if self.next_output as f64 * self.scenario.output_step < self.t {
+        if self.output_grid.at(self.next_output) < self.t {
             self.next_output += 1;
         }
         let o = self.model.outputs(self.t, &self.x);
@@ -946,7 +954,7 @@ impl Simulation {
                 "the state became non-finite in the RK4 step from t = {t} s; the run is kept to there"
             )));
         }
-        let t1 = (self.steps + 1) as f64 * h;
+        let t1 = self.step_grid.at(self.steps + 1);
         if !self.probes.is_empty() {
             // The new state leaves the stepper for a moment (no copy).
             let x1 = std::mem::take(out);
@@ -1016,7 +1024,7 @@ impl Simulation {
     /// Record the outputs due exactly at the public time (after a restart of the integrator,
     /// when there is no dense output to interpolate yet).
     fn record_outputs_at_current_time(&mut self) -> Result<()> {
-        while self.next_output as f64 * self.scenario.output_step == self.t {
+        while self.output_grid.at(self.next_output) == self.t {
             self.record_current()?;
         }
         Ok(())
@@ -1026,7 +1034,6 @@ impl Simulation {
     /// when `inclusive`), from its dense output. On failure the public state moves to the
     /// sample time that could not be recorded (the run is kept to there).
     fn record_passed(&mut self, until: f64, inclusive: bool) -> Result<()> {
-        let output_step = self.scenario.output_step;
         loop {
             let Stepper::Dopri {
                 dp, t_int, scratch, ..
@@ -1034,7 +1041,7 @@ impl Simulation {
             else {
                 unreachable!("record_passed on an RK4 simulation");
             };
-            let t_out = self.next_output as f64 * output_step;
+            let t_out = self.output_grid.at(self.next_output);
             let beyond = if inclusive { t_out > until } else { t_out >= until };
             if beyond || t_out > *t_int {
                 return Ok(());
@@ -1190,4 +1197,62 @@ fn out_of_memory(t: f64) -> Error {
     Error::Simulation(format!(
         "out of memory recording the sample at t = {t} s (free other simulations, or record less)"
     ))
+}
+
+/// The times `k · h` of a fixed grid, as the decimal times they are: a step written `0.1 s` is
+/// the double nearest 1/10, and `6 × 0.1` in doubles is 0.6000000000000001, so the grid is kept
+/// as the fraction n / 10^j that `h` is (when it is one with a short denominator) and `k · n / 10^j`
+/// is computed as one correctly rounded division of exact integers: the sixth step of 0.1 s
+/// ends at exactly the double `0.6`, on every platform. Other steps are `k · h`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Grid {
+    h: f64,
+    /// `Some((n, 10^j))` with `n / 10^j == h` exactly in doubles.
+    fraction: Option<(u64, u64)>,
+}
+
+impl Grid {
+    fn new(h: f64) -> Self {
+        let mut den = 1u64;
+        for _ in 0..=9 {
+            let n = (h * den as f64).round();
+            if n >= 1.0 && n < 2f64.powi(31) && n / den as f64 == h {
+                return Self { h, fraction: Some((n as u64, den)) };
+            }
+            den *= 10;
+        }
+        Self { h, fraction: None }
+    }
+
+    /// The time of grid point `k`.
+    #[inline]
+    fn at(&self, k: u64) -> f64 {
+        match self.fraction {
+            // Both integers are exact in a double while k · n < 2⁵³ (k < 2²² steps of any n).
+            Some((n, den)) if k < (1 << 22) => (k * n) as f64 / den as f64,
+            _ => k as f64 * self.h,
+        }
+    }
+}
+
+#[cfg(test)]
+mod grid_tests {
+    use super::Grid;
+
+    #[test]
+    fn grid_times_are_the_decimal_times() {
+        let g = Grid::new(0.1);
+        assert_eq!(g.fraction, Some((1, 10)));
+        assert_eq!(6.0 * 0.1, 0.600_000_000_000_000_1, "what the grid avoids");
+        assert_eq!(g.at(6), 0.6);
+        for k in 0..100_000u64 {
+            let decimal: f64 = format!("{}.{}", k / 10, k % 10).parse().unwrap();
+            assert_eq!(g.at(k), decimal, "step {k}");
+        }
+        assert_eq!(Grid::new(0.01).at(3), 0.03);
+        assert_eq!(Grid::new(1.0 / 120.0).fraction, None);
+        assert_eq!(Grid::new(1.0 / 120.0).at(120), 120.0 * (1.0 / 120.0));
+        assert_eq!(Grid::new(0.25).at(3), 0.75);
+        assert_eq!(Grid::new(2.0).at(3), 6.0);
+    }
 }
