@@ -383,7 +383,9 @@ mod tests {
         let e = parse_quantity("10 ft", Dimension::Angle).unwrap_err();
         assert!(e.contains("an angle"), "{e}");
         assert!(parse_quantity("NaN ft", Dimension::Length).is_err());
-        assert!(parse_quantity("NaN", Dimension::Length).unwrap_err().contains("no unit"));
+        assert!(parse_quantity("NaN", Dimension::Length)
+            .unwrap_err()
+            .contains("no unit"));
         assert!(parse_quantity("inf ft", Dimension::Length).is_err());
         assert!(parse_quantity("ft", Dimension::Length).is_err());
         let e = parse_quantity("3e ft", Dimension::Length).unwrap_err();

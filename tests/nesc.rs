@@ -685,12 +685,20 @@ fn nesc_the_web_pages_compact_data_verifies_to_the_same_figures() {
         let mut unpinned = case.spec.clone();
         unpinned.files.clear();
         let (tools_compact, _) = check::vet(&unpinned, &compact).unwrap();
+        // The binary form the page downloads holds the same data, bit for bit.
+        let tools_binary: Vec<check::ToolData> = tools_compact
+            .iter()
+            .map(|t| check::ToolData::from_binary(&t.tool, "bin", &t.to_binary()).unwrap())
+            .collect();
+        assert_eq!(tools_binary, tools_compact, "case {id}");
         let a = check::compare_case(&case.spec, &sim, &twin, &tools_full, data.clone());
-        let b = check::compare_case(&case.spec, &sim, &twin, &tools_compact, data);
+        let b = check::compare_case(&case.spec, &sim, &twin, &tools_compact, data.clone());
+        let c = check::compare_case(&case.spec, &sim, &twin, &tools_binary, data);
         for (x, y) in a.channels.iter().zip(&b.channels) {
             assert_eq!(x, y, "case {id}");
         }
         assert_eq!(a, b, "case {id}");
+        assert_eq!(a, c, "case {id}");
     }
 }
 

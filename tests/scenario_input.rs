@@ -56,8 +56,13 @@ fn a_ground_speed_with_heading_and_flight_path_is_the_ned_velocity() {
     let mut v = base();
     let reference = v_ned(&v);
     v["initial"].as_object_mut().unwrap().remove("velocity_ned");
-    v["initial"]["velocity"] = json!({ "ground_speed": format!("{} ft/s", 1000.0 * 2f64.sqrt()), "flight_path": "45 deg" });
-    assert!(close(v_ned(&v), reference, 1e-9), "{:?} vs {reference:?}", v_ned(&v));
+    v["initial"]["velocity"] =
+        json!({ "ground_speed": format!("{} ft/s", 1000.0 * 2f64.sqrt()), "flight_path": "45 deg" });
+    assert!(
+        close(v_ned(&v), reference, 1e-9),
+        "{:?} vs {reference:?}",
+        v_ned(&v)
+    );
     // An explicit heading overrides the yaw.
     v["initial"]["velocity"]["heading"] = "0 deg".into();
     let north = v_ned(&v);
@@ -94,12 +99,19 @@ fn velocity_forms_are_exclusive_and_checked() {
     let e = parse(&v).unwrap_err();
     assert!(e.contains("exactly one of airspeed"), "{e}");
     v["initial"]["velocity"] = json!({ "airspeed": "-1 m/s" });
-    assert!(parse(&v).unwrap_err().contains("initial.velocity.airspeed: must not be negative"));
+    assert!(parse(&v)
+        .unwrap_err()
+        .contains("initial.velocity.airspeed: must not be negative"));
     v["initial"]["velocity"] = json!({ "airspeed": "1 m/s", "flight_path": "95 deg" });
-    assert!(parse(&v).unwrap_err().contains("initial.velocity.flight_path: 95 deg is outside [-90, 90]"));
+    assert!(parse(&v)
+        .unwrap_err()
+        .contains("initial.velocity.flight_path: 95 deg is outside [-90, 90]"));
     v["initial"]["velocity"] = json!({ "airspeed": "1 m/s", "headng": "5 deg" });
     let e = parse(&v).unwrap_err();
-    assert!(e.contains("initial.velocity.headng: unknown field") && e.contains("heading"), "{e}");
+    assert!(
+        e.contains("initial.velocity.headng: unknown field") && e.contains("heading"),
+        "{e}"
+    );
 }
 
 #[test]
@@ -108,18 +120,26 @@ fn bare_numbers_out_of_an_angles_range_are_said_to_be_radians() {
     v["initial"]["latitude"] = 45.into();
     let e = parse(&v).unwrap_err();
     assert!(
-        e.contains("initial.latitude") && e.contains("a bare number is SI, radians") && e.contains("\"45 deg\""),
+        e.contains("initial.latitude")
+            && e.contains("a bare number is SI, radians")
+            && e.contains("\"45 deg\""),
         "{e}"
     );
     let mut v = base();
     v["initial"]["attitude"]["pitch"] = 30.into();
     let e = parse(&v).unwrap_err();
-    assert!(e.contains("initial.attitude.pitch") && e.contains("radians"), "{e}");
+    assert!(
+        e.contains("initial.attitude.pitch") && e.contains("radians"),
+        "{e}"
+    );
     // With a unit the range is all there is to say.
     let mut v = base();
     v["initial"]["latitude"] = "95 deg".into();
     let e = parse(&v).unwrap_err();
-    assert!(e.contains("95 deg is outside [-90, 90] deg") && !e.contains("radians"), "{e}");
+    assert!(
+        e.contains("95 deg is outside [-90, 90] deg") && !e.contains("radians"),
+        "{e}"
+    );
     // A bare number in range is radians, as documented.
     let mut v = base();
     v["initial"]["latitude"] = 0.5.into();
@@ -145,7 +165,10 @@ fn the_wind_can_be_the_string_calm() {
     a["wind"] = "calm".into();
     let mut b = base();
     b["wind"] = json!({ "model": "calm" });
-    assert_eq!(format!("{:?}", parse(&a).unwrap()), format!("{:?}", parse(&b).unwrap()));
+    assert_eq!(
+        format!("{:?}", parse(&a).unwrap()),
+        format!("{:?}", parse(&b).unwrap())
+    );
     a["wind"] = "breezy".into();
     let e = parse(&a).unwrap_err();
     assert!(e.starts_with("scenario: wind:"), "{e}");
@@ -155,7 +178,10 @@ fn the_wind_can_be_the_string_calm() {
 fn the_readme_lists_every_accepted_unit() {
     let readme = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/README.md")).unwrap();
     for line in aloft::units::unit_table().lines() {
-        assert!(readme.contains(line), "README.md does not list the units of {line}");
+        assert!(
+            readme.contains(line),
+            "README.md does not list the units of {line}"
+        );
     }
 }
 

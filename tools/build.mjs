@@ -2,7 +2,8 @@
 // compact, gitignored copy of NASA's data (www/data/). Prints where to open the page.
 //   node tools/build.mjs [--data DIR]      (default: $ALOFT_NESC_DATA, else ../shared/nesc)
 import { execFileSync } from "node:child_process";
-import { copyFileSync, existsSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { copyFileSync, existsSync, readdirSync, readFileSync, rmSync, statSync, writeFileSync } from "node:fs";
+import { gzipSync, constants } from "node:zlib";
 import { fileURLToPath } from "node:url";
 import path from "node:path";
 
@@ -27,11 +28,12 @@ function run(cmd, cmdArgs) {
 run("wasm-pack", ["build", "--release", "--target", "nodejs", "--out-dir", "pkg"]);
 // The package's entry point is npm/index.js: the bindings with every method guarded against
 // use after free() (see there).
-for (const file of ["index.js", "index.d.ts"]) copyFileSync(path.join(root, "npm", file), path.join(root, "pkg", file));
+// The package's README is written for package users (npm/README.md), not the repository's.
+for (const file of ["index.js", "index.d.ts", "README.md"]) copyFileSync(path.join(root, "npm", file), path.join(root, "pkg", file));
 const manifest = JSON.parse(readFileSync(path.join(root, "pkg/package.json"), "utf8"));
 manifest.main = "index.js";
 manifest.types = "index.d.ts";
-manifest.files = [...new Set(["index.js", "index.d.ts", ...manifest.files])];
+manifest.files = [...new Set(["index.js", "index.d.ts", "README.md", ...manifest.files])];
 writeFileSync(path.join(root, "pkg/package.json"), `${JSON.stringify(manifest, null, 2)}\n`);
 run("wasm-pack", ["build", "--release", "--target", "web", "--out-dir", "www/pkg", "--no-pack", "--", "--features", "web"]);
 
@@ -40,6 +42,24 @@ if (existsSync(path.join(data, "Atmospheric_checkcases"))) {
   run("cargo", ["run", "--quiet", "--release", "--bin", "aloft", "--", "web-data", "--data", data, "--out", "www/data"]);
 } else {
   console.warn(`no NASA data at ${data}: the page will show aloft's curves only (pass --data DIR or set ALOFT_NESC_DATA)`);
+}
+// Gzip copies of what the page downloads (the wasm module, NASA's data and models): the page
+// inflates them with DecompressionStream, and falls back to the plain files where it cannot.
+// Any static server serves them as they are; no server configuration is needed.
+const gz = (file) => writeFileSync(`${file}.gz`, gzipSync(readFileSync(file), { level: constants.Z_BEST_COMPRESSION }));
+const walk = (dir) => readdirSync(dir).flatMap((f) => {
+  const p = path.join(dir, f);
+  return statSync(p).isDirectory() ? walk(p) : [p];
+});
+gz(path.join(root, "www/pkg/aloft_bg.wasm"));
+for (const f of ["index.html", "main.js", "style.css", "pkg/aloft.js"]) gz(path.join(root, "www", f));
+const indexFile = path.join(root, "www/data/index.json");
+if (existsSync(indexFile)) {
+  for (const f of walk(path.join(root, "www/data")).filter((f) => /\.(csv|bin|dml|xml)$/.test(f))) gz(f);
+  const index = JSON.parse(readFileSync(indexFile, "utf8"));
+  index.compressed = true;
+  writeFileSync(indexFile, `${JSON.stringify(index, null, 2)}\n`);
+  gz(indexFile);
 }
 console.log(`\nThe page is built: serve www/ with any static file server and open it, for example\n` +
   `  npm run serve                     (http://localhost:8080/)\n  python3 -m http.server -d www 8080`);

@@ -1,4 +1,7 @@
-// A static file server for www/ on localhost (no dependencies). Prints the address.
+// A static file server for www/ on localhost (no dependencies). Prints the address. Like
+// nginx's gzip_static, it answers a client that accepts gzip with the precompressed `X.gz`
+// beside a requested `X` (the build writes them for the page's text files), so the page's
+// own files travel compressed as they would from any production server.
 //   node tools/serve.mjs [--port N]     (default $PORT, else 8080; the next free port if taken)
 import { createServer } from "node:http";
 import { readFile, stat } from "node:fs/promises";
@@ -30,8 +33,18 @@ export function serve(port = 0, host = "127.0.0.1") {
         return;
       }
       if ((await stat(file).catch(() => null))?.isDirectory()) file = path.join(file, "index.html");
+      const type = TYPES[path.extname(file)] ?? "application/octet-stream";
+      const gzip = /\bgzip\b/.test(req.headers["accept-encoding"] ?? "") && !file.endsWith(".gz");
+      // A .gz older than its file (the file was edited after the build) is not used.
+      const [plain, gz] = gzip ? await Promise.all([stat(file).catch(() => null), stat(`${file}.gz`).catch(() => null)]) : [];
+      const packed = plain && gz && gz.mtimeMs >= plain.mtimeMs ? await readFile(`${file}.gz`).catch(() => null) : null;
+      if (packed) {
+        res.writeHead(200, { "content-type": type, "content-encoding": "gzip", vary: "accept-encoding" });
+        res.end(packed);
+        return;
+      }
       const body = await readFile(file);
-      res.writeHead(200, { "content-type": TYPES[path.extname(file)] ?? "application/octet-stream" });
+      res.writeHead(200, { "content-type": type });
       res.end(body);
     } catch {
       res.writeHead(404, { "content-type": "text/plain" }).end("not found");

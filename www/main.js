@@ -1,7 +1,8 @@
-// The aloft check-case page. JavaScript does the UI only: aloft runs each case, verifies
-// it against NASA's data and draws every plot in WebAssembly (Rust + plotters).
+// The aloft check-case page. JavaScript does the UI only: aloft runs each case, verifies it
+// against NASA's data, draws every figure (plotters, in WebAssembly) and answers the readout.
 
 const $ = (sel) => document.querySelector(sel);
+const $$ = (sel) => [...document.querySelectorAll(sel)];
 const statusEl = $("#status");
 const select = $("#case");
 
@@ -24,12 +25,72 @@ function fmt(x) {
   return a >= 1e-3 && a < 1e5 ? x.toPrecision(4) : x.toExponential(3);
 }
 
+/** A readout value: ten significant digits, enough to tell the tools apart. */
+function fmtValue(x) {
+  if (x === null || x === undefined || !Number.isFinite(x)) return "–";
+  if (x === 0) return "0";
+  const a = Math.abs(x);
+  return a >= 1e-4 && a < 1e9 ? String(Number(x.toPrecision(10))) : x.toExponential(9);
+}
+
 let aloft = null; // the wasm module
 let index = { cases: {} }; // data/index.json: which NASA files the page has
 let haveIndex = false; // whether the page was built with NASA data at all
 let view = null; // the CaseView on screen
-let shown = null; // the id of the case on screen
-let generation = 0; // bumps on every case switch, so stale loads are dropped
+let shown = null; // what is on screen: { id, edited: scenario | null }
+let generation = 0; // bumps on every switch, so stale loads are dropped
+const hidden = new Set(); // tool numbers the user switched off
+let windowT = null; // [t0, t1] time window of every time figure, or null for the whole run
+const layouts = new Map(); // figure element -> the Layout its last draw returned
+const modelCache = new Map(); // model reference -> text
+let uploads = {}; // DAVE-ML files the user gave the editor: reference -> text
+
+// ---------------------------------------------------------------- data
+
+/** Fetch a text file; the gzip copy first when the page has them and the browser can inflate. */
+async function fetchText(url) {
+  if (index.compressed && typeof DecompressionStream === "function") {
+    try {
+      const r = await fetch(`${url}.gz`);
+      if (r.ok) {
+        const stream = r.body.pipeThrough(new DecompressionStream("gzip"));
+        return await new Response(stream).text();
+      }
+    } catch {
+      // fall back to the plain file
+    }
+  }
+  const r = await fetch(url);
+  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
+  return r.text();
+}
+
+/** Fetch a binary file, as fetchText does. */
+async function fetchBytes(url) {
+  if (index.compressed && typeof DecompressionStream === "function") {
+    try {
+      const r = await fetch(`${url}.gz`);
+      if (r.ok) return new Uint8Array(await new Response(r.body.pipeThrough(new DecompressionStream("gzip"))).arrayBuffer());
+    } catch {
+      // fall back to the plain file
+    }
+  }
+  const r = await fetch(url);
+  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
+  return new Uint8Array(await r.arrayBuffer());
+}
+
+/**
+ * One of the case's NASA files: the exact compact binary form `aloft web-data` writes next to
+ * the reduced CSV (a third of its size compressed), else the CSV.
+ */
+async function fetchToolFile(id, name) {
+  try {
+    return await fetchBytes(`data/${id}/${name.replace(/\.csv$/, ".bin")}`);
+  } catch {
+    return fetchText(`data/${id}/${name}`);
+  }
+}
 
 async function loadIndex() {
   try {
@@ -41,17 +102,30 @@ async function loadIndex() {
   }
 }
 
-async function loadFiles(id) {
+/** The case's NASA files that load; the ones that do not are named, not fatal. */
+async function loadFiles(id, mine) {
   const entry = index.cases[id];
-  if (!entry || entry.files.length === 0) return {};
-  const texts = await Promise.all(
-    entry.files.map(async (name) => {
-      const r = await fetch(`data/${id}/${name}`);
-      if (!r.ok) throw new Error(`data/${id}/${name}: HTTP ${r.status}`);
-      return [name, await r.text()];
+  const names = entry?.files ?? [];
+  let done = 0;
+  const progress = () => {
+    if (mine === generation) setStatus("loading", `Downloading NASA's data for case ${id} (${done}/${names.length} files)…`);
+  };
+  progress();
+  const results = await Promise.allSettled(
+    names.map(async (name) => {
+      const text = await fetchToolFile(id, name);
+      done++;
+      progress();
+      return [name, text];
     }),
   );
-  return Object.fromEntries(texts);
+  const files = {};
+  const failed = [];
+  results.forEach((r, i) => {
+    if (r.status === "fulfilled") files[r.value[0]] = r.value[1];
+    else failed.push(names[i]);
+  });
+  return { files, failed };
 }
 
 // NASA's DAVE-ML files the case flies (aloft web-data copies them to data/models/).
@@ -59,19 +133,27 @@ async function loadModels(id) {
   const refs = aloft.caseModelFiles(id);
   const texts = await Promise.all(
     refs.map(async (ref) => {
-      const url = `data/models/${ref.replace(/^nesc:/, "")}`;
-      const r = await fetch(url);
-      if (!r.ok) throw new Error(`${url}: HTTP ${r.status}: this case flies NASA's model ${ref}; ` +
-        "build the page with NASA's data folder (npm run build -- --data DIR)");
-      return [ref, await r.text()];
+      if (!modelCache.has(ref)) {
+        const url = `data/models/${ref.replace(/^nesc:/, "")}`;
+        try {
+          modelCache.set(ref, await fetchText(url));
+        } catch (e) {
+          throw new Error(`${e.message}: this case flies NASA's model ${ref}; ` +
+            "build the page with NASA's data folder (npm run build -- --data DIR)");
+        }
+      }
+      return [ref, modelCache.get(ref)];
     }),
   );
   return Object.fromEntries(texts);
 }
 
+// ---------------------------------------------------------------- the case on screen
+
 function renderSummary(report) {
   const body = $("#summary-table tbody");
   body.replaceChildren();
+  if (!report) return;
   for (const c of report.channels) {
     const tr = document.createElement("tr");
     tr.dataset.channel = c.name;
@@ -84,7 +166,8 @@ function renderSummary(report) {
       c.pass ? (c.within_family ? "pass" : "pass (floor)") : "FAIL",
     ];
     cells.forEach((text, i) => {
-      const td = document.createElement("td");
+      const td = document.createElement(i === 0 ? "th" : "td");
+      if (i === 0) td.scope = "row";
       td.textContent = text;
       if (i === cells.length - 1) td.className = "result";
       tr.append(td);
@@ -95,91 +178,703 @@ function renderSummary(report) {
     const tr = document.createElement("tr");
     tr.dataset.channel = m;
     tr.dataset.pass = "false";
-    tr.innerHTML = `<td>${m}</td><td colspan="7">no NASA tool reports this channel</td><td class="result">FAIL</td>`;
+    const th = document.createElement("th");
+    th.scope = "row";
+    th.textContent = m;
+    const td = document.createElement("td");
+    td.colSpan = 7;
+    td.textContent = "no NASA tool reports this channel";
+    const result = document.createElement("td");
+    result.className = "result";
+    result.textContent = "FAIL";
+    tr.append(th, td, result);
     body.append(tr);
   }
 }
 
-function draw() {
-  if (!view) return;
-  const scale = window.devicePixelRatio || 1;
-  const tools = view.hasData ? "and each NASA tool" : "only (no NASA data)";
-  for (const canvas of document.querySelectorAll("canvas")) {
-    const w = Math.max(1, Math.round(canvas.clientWidth * scale));
-    const h = Math.max(1, Math.round(canvas.clientHeight * scale));
-    if (canvas.width !== w) canvas.width = w;
-    if (canvas.height !== h) canvas.height = h;
-    if (canvas.dataset.track !== undefined) {
-      view.drawTrack(canvas, scale);
-      canvas.setAttribute("aria-label", `Ground track, latitude against longitude: aloft ${tools}`);
-    } else {
-      view.drawChannel(canvas, canvas.dataset.channel, scale);
-      canvas.setAttribute("aria-label", `${canvas.dataset.channel} against time, aloft ${tools}, ` +
-        "with aloft's error against the NASA median below; figures in the verification table");
-    }
+function renderTools() {
+  const list = $("#tool-list");
+  list.replaceChildren();
+  const tools = view.tools();
+  $("#tool-toggles").hidden = tools.length === 0;
+  for (const t of tools) {
+    const label = document.createElement("label");
+    label.className = "tool";
+    const box = document.createElement("input");
+    box.type = "checkbox";
+    box.value = t.id;
+    box.checked = !hidden.has(t.id);
+    box.addEventListener("change", () => {
+      if (box.checked) hidden.delete(t.id);
+      else hidden.add(t.id);
+      drawAll();
+    });
+    const swatch = document.createElement("span");
+    swatch.className = "swatch";
+    swatch.style.background = t.colour;
+    label.append(box, swatch, ` sim ${t.id}`);
+    list.append(label);
   }
 }
 
-async function show(id) {
+function verdictText(id, report, edited) {
+  if (edited) return `Edited scenario, run on its own (no verification against NASA's data).`;
+  if (!report || report.status === "no-data") return `Case ${id}: no NASA data, aloft only`;
+  const passing = report.channels.filter((c) => c.pass).length;
+  const tools = `NASA sims ${report.tools.join(", ")}`;
+  const total = report.channels.length + report.missing.length;
+  if (report.status === "incomplete") {
+    return `Case ${id} incomplete: ${passing}/${total} channels pass against the ${tools} that loaded ` +
+      `(missing: ${report.data.missing.join(", ")})`;
+  }
+  if (report.status === "data-mismatch") return `Case ${id}: NASA's files differ from the pinned ones; not verified`;
+  return `Case ${id} ${report.status === "pass" ? "passes" : "FAILS"} on ${passing}/${total} channels against ${tools}`;
+}
+
+// ---------------------------------------------------------------- figures
+
+/** The figures on screen (those of hidden sections are skipped). */
+function figures() {
+  return $$("figure[data-kind]").filter((f) => f.offsetParent !== null);
+}
+
+function timeView(extra = {}) {
+  return { hidden: [...hidden], ...(windowT ? { window: windowT } : {}), ...extra };
+}
+
+function drawFigure(fig, extra = {}) {
+  const canvas = fig.querySelector("canvas");
+  const scale = window.devicePixelRatio || 1;
+  const w = Math.max(1, Math.round(canvas.clientWidth * scale));
+  const h = Math.max(1, Math.round(canvas.clientHeight * scale));
+  if (canvas.width !== w) canvas.width = w;
+  if (canvas.height !== h) canvas.height = h;
+  const kind = fig.dataset.kind;
+  const channel = fig.dataset.channel;
+  const who = view.hasData ? "aloft and each NASA tool shown" : "aloft only (no NASA data)";
+  let layout;
+  if (kind === "track") {
+    layout = view.drawTrack(canvas, scale, { hidden: [...hidden] });
+    canvas.setAttribute("aria-label", `Ground track, latitude against longitude: ${who}`);
+  } else if (kind === "errors") {
+    layout = view.drawErrors(canvas, channel, scale, timeView(extra));
+    canvas.setAttribute("aria-label", `${channel}: aloft's and each NASA tool's difference from the NASA median against time`);
+  } else {
+    layout = view.drawValues(canvas, channel, scale, timeView(extra));
+    canvas.setAttribute("aria-label", `${channel} against time: ${who}; values in the verification table`);
+  }
+  layouts.set(fig, layout);
+  // On the element too, for whoever inspects the page (its tests do).
+  fig.dataset.layout = JSON.stringify(layout);
+}
+
+function drawAll() {
+  if (!view) return;
+  document.body.dataset.window = windowT ? JSON.stringify(windowT) : "";
+  for (const fig of figures()) drawFigure(fig);
+  $("#zoom-reset").disabled = windowT === null;
+}
+
+/** The time under a pointer event on a time figure, or null outside its plotting area. */
+function timeAt(fig, event, clamp = false) {
+  const l = layouts.get(fig);
+  if (!l) return null;
+  const r = fig.querySelector("canvas").getBoundingClientRect();
+  const x = event.clientX - r.left;
+  const y = event.clientY - r.top;
+  if (!clamp && (x < l.left || x > l.right || y < l.top || y > l.bottom)) return null;
+  const f = Math.min(1, Math.max(0, (x - l.left) / (l.right - l.left)));
+  return l.x0 + f * (l.x1 - l.x0);
+}
+
+function setWindow(t0, t1) {
+  const end = view.duration;
+  const span = t1 - t0;
+  if (!(span > 0) || span >= end) {
+    windowT = null;
+  } else {
+    const a = Math.max(0, Math.min(t0, end - span));
+    windowT = [a, a + span];
+  }
+  drawAll();
+}
+
+function showReadout(fig, event, r) {
+  const box = $("#readout");
+  const errors = fig.dataset.kind === "errors";
+  const wraps = /^eulerAngle_deg_(Yaw|Roll)|longitude_deg/.test(r.channel);
+  const diff = (v) => {
+    if (v === null || r.median === null) return null;
+    let d = v - r.median;
+    if (wraps) d = ((((d + 180) % 360) + 360) % 360) - 180;
+    return d;
+  };
+  const rows = [[errors ? "aloft − median" : "aloft", errors ? r.error : r.aloft, "#d62728"]];
+  const colours = new Map(view.tools().map((t) => [t.id, t.colour]));
+  for (const t of r.tools) {
+    if (hidden.has(t.tool)) continue;
+    rows.push([errors ? `sim ${t.tool} − median` : `sim ${t.tool}`, errors ? diff(t.value) : t.value, colours.get(t.tool)]);
+  }
+  if (!errors && r.median !== null) rows.push(["NASA median", r.median, "#888"]);
+  box.replaceChildren();
+  const head = document.createElement("div");
+  head.className = "readout-head";
+  head.textContent = `${r.channel} at t = ${fmtValue(r.t)} s (${r.unit})`;
+  box.append(head);
+  for (const [name, value, colour] of rows) {
+    const row = document.createElement("div");
+    const sw = document.createElement("span");
+    sw.className = "swatch";
+    sw.style.background = colour;
+    const v = document.createElement("span");
+    v.className = "value";
+    v.textContent = fmtValue(value);
+    row.append(sw, ` ${name} `, v);
+    box.append(row);
+  }
+  box.dataset.json = JSON.stringify(r);
+  box.dataset.figure = `${fig.dataset.kind}:${fig.dataset.channel}`;
+  box.hidden = false;
+  const pad = 14;
+  const bw = box.offsetWidth;
+  const bh = box.offsetHeight;
+  let x = event.clientX + pad;
+  let y = event.clientY + pad;
+  if (x + bw > window.innerWidth - 4) x = Math.max(4, event.clientX - pad - bw);
+  if (y + bh > window.innerHeight - 4) y = Math.max(4, event.clientY - pad - bh);
+  box.style.left = `${x}px`;
+  box.style.top = `${y}px`;
+}
+
+function hideReadout() {
+  $("#readout").hidden = true;
+}
+
+/** Pointer readout, drag to zoom, wheel to zoom, double click to reset, on every time figure. */
+function wireFigure(fig) {
+  const canvas = fig.querySelector("canvas");
+  const button = document.createElement("button");
+  button.type = "button";
+  button.className = "png";
+  button.textContent = "PNG";
+  button.title = "Download this figure as a PNG image";
+  button.addEventListener("click", () => {
+    const name = fig.dataset.kind === "track" ? "ground-track" : `${fig.dataset.channel}${fig.dataset.kind === "errors" ? "-vs-median" : ""}`;
+    canvas.toBlob((blob) => save(`${fileStem()}-${name}.png`, blob), "image/png");
+  });
+  fig.append(button);
+  if (fig.dataset.kind === "track") return;
+  let drag = null; // { t, x }
+  let pending = null;
+  const redraw = (extra) => {
+    pending = extra;
+    requestAnimationFrame(() => {
+      if (pending && view) drawFigure(fig, pending);
+      pending = null;
+    });
+  };
+  canvas.addEventListener("pointermove", (e) => {
+    if (!view) return;
+    if (drag) {
+      const t = timeAt(fig, e, true);
+      redraw({ selection: [drag.t, t] });
+      hideReadout();
+      return;
+    }
+    const t = timeAt(fig, e);
+    if (t === null) {
+      hideReadout();
+      redraw({});
+      return;
+    }
+    const r = view.readout(fig.dataset.channel, t);
+    if (!r) return;
+    redraw({ cursor: r.t });
+    showReadout(fig, e, r);
+  });
+  canvas.addEventListener("pointerleave", () => {
+    if (drag) return;
+    hideReadout();
+    if (view) redraw({});
+  });
+  canvas.addEventListener("pointerdown", (e) => {
+    const t = timeAt(fig, e);
+    if (t === null || e.button !== 0) return;
+    drag = { t, x: e.clientX };
+    canvas.setPointerCapture(e.pointerId);
+  });
+  const end = (e) => {
+    if (!drag) return;
+    const start = drag;
+    drag = null;
+    if (Math.abs(e.clientX - start.x) > 6) {
+      const t = timeAt(fig, e, true);
+      setWindow(Math.min(start.t, t), Math.max(start.t, t));
+    } else {
+      redraw({});
+    }
+  };
+  canvas.addEventListener("pointerup", end);
+  canvas.addEventListener("pointercancel", () => {
+    drag = null;
+    redraw({});
+  });
+  canvas.addEventListener("wheel", (e) => {
+    const t = timeAt(fig, e);
+    if (t === null || !view) return;
+    e.preventDefault();
+    const [t0, t1] = windowT ?? [0, view.duration];
+    const k = Math.exp(Math.max(-1, Math.min(1, e.deltaY * 0.002)));
+    setWindow(t - (t - t0) * k, t + (t1 - t) * k);
+  }, { passive: false });
+  canvas.addEventListener("dblclick", () => setWindow(0, Infinity));
+}
+
+// ---------------------------------------------------------------- downloads
+
+function fileStem() {
+  return `aloft-case-${shown?.id ?? "run"}${shown?.edited ? "-edited" : ""}`;
+}
+
+function save(name, blob) {
+  const a = document.createElement("a");
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(a.href), 10_000);
+}
+
+$("#download-csv").addEventListener("click", () => {
+  if (view) save(`${fileStem()}.csv`, new Blob([view.csv()], { type: "text/csv" }));
+});
+$("#download-report").addEventListener("click", () => {
+  if (!view) return;
+  const report = view.report() ?? { scenario: shown?.edited, note: "an edited scenario is not verified" };
+  save(`${fileStem()}-report.json`, new Blob([`${JSON.stringify(report, null, 2)}\n`], { type: "application/json" }));
+});
+$("#zoom-reset").addEventListener("click", () => setWindow(0, Infinity));
+
+// ---------------------------------------------------------------- showing a case or an edited scenario
+
+async function show(id, edited = null) {
   const mine = ++generation;
-  setStatus("loading", `Running case ${id}…`);
   $("#message").hidden = true;
   try {
-    const [files, models] = await Promise.all([loadFiles(id), loadModels(id)]);
+    const [{ files, failed }, models] = edited
+      ? [{ files: {}, failed: [] }, { ...(await loadModels(id)), ...uploads }]
+      : await Promise.all([loadFiles(id, mine), loadModels(id)]);
     if (mine !== generation) return; // the user picked another case meanwhile
-    const scenario = aloft.caseScenario(id);
-    const next = new aloft.CaseView(id, files, index.cases[id]?.data, models);
+    setStatus("loading", edited ? "Running the edited scenario…" : `Running case ${id}…`);
+    // Let the status paint before the run takes the thread.
+    await new Promise((r) => setTimeout(r, 0));
+    if (mine !== generation) return;
+    const next = edited
+      ? aloft.CaseView.fromScenario(edited, models)
+      : new aloft.CaseView(id, files, index.cases[id]?.data, models);
     view?.free();
     view = next;
-    shown = id;
+    const sameCase = shown?.id === id;
+    shown = { id, edited };
+    if (!sameCase) windowT = null;
+    hideReadout();
     const report = view.report();
-    $("#case-title").textContent = `Case ${id}: ${scenario.name}`;
+    const scenario = edited ?? aloft.caseScenario(id);
+    $("#case-title").textContent = `Case ${id}${edited ? ", edited" : ""}: ${scenario.name ?? "unnamed"}`;
     $("#case-description").textContent = scenario.description ?? "";
     $("#timing").textContent =
-      `aloft flew ${view.duration} s of this case in ${view.runMs.toFixed(1)} ms in your browser ` +
-      `(verification, with its second run, ${view.verifyMs.toFixed(1)} ms).`;
+      `aloft flew ${fmtValue(view.duration)} s of this ${edited ? "scenario" : "case"} in ${view.runMs.toFixed(1)} ms in your browser` +
+      (edited ? "." : ` (verification, with its second run, ${view.verifyMs.toFixed(1)} ms).`) +
+      (view.stopReason ? ` The run stopped early: ${view.stopReason}.` : "");
+    const notices = [...view.notices(), ...failed.filter((f) => !view.notices().some((n) => n.startsWith(f))).map((f) => `${f} did not load and is left out`)];
+    const list = $("#notices");
+    list.replaceChildren(...notices.map((n) => Object.assign(document.createElement("li"), { textContent: n })));
+    list.hidden = notices.length === 0;
     renderSummary(report);
-    draw();
-    // "ready" only once the case is drawn.
+    renderTools();
+    $("#errors").hidden = !view.hasData;
+    $("#summary").hidden = !report || report.status === "no-data";
     const note = $("#data-note");
-    if (view.hasData) {
+    if (edited) {
+      note.textContent = "This is an edited scenario: it is plotted on its own, not against NASA's data. " +
+        "\"Back to the case\" in the editor returns to the verified case.";
+      note.hidden = false;
+    } else if (view.hasData) {
       note.hidden = true;
-      const verdict = report.status === "pass" ? "passes" : "FAILS";
-      setStatus("ready", `Case ${id} ${verdict} on ${report.channels.filter((c) => c.pass).length}` +
-        `/${report.channels.length} channels against NASA sims ${report.tools.join(", ")}`);
     } else {
       note.textContent = haveIndex
         ? "No NASA data for this case in the data folder: the plots show aloft's curves only."
         : "This page was built without NASA data (data/index.json is missing): the plots show aloft's curves only. " +
           "Build it with the data folder (npm run build -- --data DIR).";
       note.hidden = false;
-      setStatus("ready", `Case ${id}: no NASA data, aloft only`);
     }
-    history.replaceState(null, "", `#case=${id}`);
+    const verdict = verdictText(id, report, edited);
+    $("#verdict").textContent = verdict;
+    drawAll();
+    // "ready" only once the case is drawn.
+    setStatus("ready", verdict);
+    history.replaceState(null, "", edited ? `#case=${id}&scenario=${encodeScenario(edited)}` : `#case=${id}`);
+    return true;
   } catch (e) {
-    if (mine !== generation) return;
+    if (mine !== generation) return false;
+    if (edited) throw e; // the editor shows it beside the field
     // Keep the case that is on screen, and say so.
-    if (shown) select.value = shown;
-    showError(`Case ${id}: ${e.message ?? e}` + (shown ? ` (still showing case ${shown})` : ""));
+    if (shown) select.value = shown.id;
+    showError(`Case ${id}: ${e.message ?? e}` + (shown ? ` (still showing case ${shown.id})` : ""));
+    return false;
   }
 }
 
-function caseFromHash() {
-  const id = /case=([0-9a-z]+)/.exec(location.hash)?.[1];
-  return aloft.caseIds().includes(id) ? id : null;
+// ---------------------------------------------------------------- the scenario in the URL
+
+function encodeScenario(s) {
+  const bytes = new TextEncoder().encode(JSON.stringify(s));
+  let bin = "";
+  for (let i = 0; i < bytes.length; i += 0x8000) bin += String.fromCharCode(...bytes.subarray(i, i + 0x8000));
+  return btoa(bin).replace(/\+/g, "-").replace(/\//g, "_").replace(/=+$/, "");
 }
+
+function decodeScenario(text) {
+  const bin = atob(text.replace(/-/g, "+").replace(/_/g, "/"));
+  return JSON.parse(new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0))));
+}
+
+function fromHash() {
+  const params = new URLSearchParams(location.hash.slice(1));
+  const id = params.get("case");
+  if (!aloft.caseIds().includes(id)) return null;
+  let edited = null;
+  if (params.get("scenario")) {
+    try {
+      edited = decodeScenario(params.get("scenario"));
+    } catch {
+      showError("The scenario in this link could not be read; showing the case as defined.");
+    }
+  }
+  return { id, edited };
+}
+
+// ---------------------------------------------------------------- the editor
+
+const editor = $("#editor");
+let draft = null; // the scenario being edited
+let caseBase = null; // the case as defined, without its verification section
+
+function clone(v) {
+  return JSON.parse(JSON.stringify(v));
+}
+
+/** `initial.velocity_ned[1]` -> ["initial", "velocity_ned", 1] */
+function tokens(path) {
+  return path.split(".").flatMap((part) => {
+    const m = /^([^[]+)((?:\[\d+\])*)$/.exec(part);
+    if (!m) return [part];
+    return [m[1], ...[...m[2].matchAll(/\[(\d+)\]/g)].map((x) => Number(x[1]))];
+  });
+}
+
+function getPath(obj, path) {
+  let v = obj;
+  for (const k of tokens(path)) {
+    if (v === null || typeof v !== "object") return undefined;
+    v = v[k];
+  }
+  return v;
+}
+
+function setPath(obj, path, value) {
+  const ks = tokens(path);
+  let v = obj;
+  ks.slice(0, -1).forEach((k, i) => {
+    if (v[k] === null || typeof v[k] !== "object" || Array.isArray(v[k]) !== (typeof ks[i + 1] === "number")) {
+      v[k] = typeof ks[i + 1] === "number" ? [] : {};
+    }
+    v = v[k];
+  });
+  v[ks.at(-1)] = value;
+}
+
+function deletePath(obj, path) {
+  const ks = tokens(path);
+  const parent = getPath(obj, ks.slice(0, -1).reduce((p, k) => (typeof k === "number" ? `${p}[${k}]` : p ? `${p}.${k}` : k), ""));
+  if (parent && typeof parent === "object" && !Array.isArray(parent)) delete parent[ks.at(-1)];
+}
+
+/** A typed value: a plain number is a number (SI), anything else the quantity text. */
+function parseField(text) {
+  const t = text.trim();
+  return /^[-+]?(\d+\.?\d*|\.\d+)(e[-+]?\d+)?$/i.test(t) ? Number(t) : t;
+}
+
+function canonical(v) {
+  if (Array.isArray(v)) return v.map(canonical);
+  if (v && typeof v === "object") return Object.fromEntries(Object.keys(v).sort().map((k) => [k, canonical(v[k])]));
+  return v;
+}
+
+function sameScenario(a, b) {
+  return JSON.stringify(canonical(a)) === JSON.stringify(canonical(b));
+}
+
+/** The fields of the active modes. */
+function activeFields() {
+  return $$("#editor-form [data-path]").filter((el) => el.id !== "scenario-json" && !el.closest("[hidden]"));
+}
+
+function showModes() {
+  const v = $("#velocity-mode").value;
+  $("[data-mode=ned]").hidden = v !== "ned";
+  $("[data-mode=speed]").hidden = v === "ned";
+  $("#speed-field").dataset.path = `initial.velocity.${v === "ground_speed" ? "ground_speed" : "airspeed"}`;
+  const vehicle = $("#vehicle-mode").value;
+  $("[data-vehicle=models]").hidden = vehicle !== "models";
+  $("[data-vehicle=simple]").hidden = vehicle !== "simple";
+  $("[data-wind=constant]").hidden = $("#wind-mode").value !== "constant";
+  const integrator = $("#integrator-mode").value;
+  $("[data-integrator=rk4]").hidden = integrator !== "rk4";
+  $("[data-integrator=dopri5]").hidden = integrator !== "dopri5";
+}
+
+function windMode(w) {
+  if (w === undefined || w === null || w === "calm" || w?.model === "calm") return "calm";
+  return w.model === "constant" ? "constant" : "other";
+}
+
+function setOption(sel, value, otherLabel) {
+  let opt = [...sel.options].find((o) => o.value === value);
+  if (!opt) {
+    opt = new Option(otherLabel, value);
+    sel.append(opt);
+  }
+  sel.value = value;
+}
+
+/** The mode selectors from the draft (when it comes from the case, a link or the JSON). */
+function fillModes() {
+  const v = draft.initial?.velocity;
+  $("#velocity-mode").value = v ? (v.ground_speed !== undefined ? "ground_speed" : "airspeed") : "ned";
+  $("#vehicle-mode").value = draft.vehicle?.models ? "models" : "simple";
+  setOption($("#wind-mode"), windMode(draft.wind), "as in the JSON below");
+  $("#integrator-mode").value = draft.integrator?.method === "dopri5" ? "dopri5" : "rk4";
+}
+
+/** The fields of the active modes from the draft. */
+function fillFields() {
+  showModes();
+  for (const el of $$("#editor-form [data-path]")) {
+    if (el.id === "scenario-json") continue;
+    const value = getPath(draft, el.dataset.path);
+    if (el.tagName === "SELECT") el.value = value ?? el.options[0].value;
+    else el.value = value === undefined || value === null || typeof value === "object" ? "" : String(value);
+  }
+  renderModels();
+}
+
+/** The sphere of cases 6-9, written out: the starting point of a vehicle given by numbers. */
+const SPHERE = {
+  name: "sphere, written out", mass: "1 slug",
+  inertia: { ixx: "3.6 slug*ft^2", iyy: "3.6 slug*ft^2", izz: "3.6 slug*ft^2" },
+  aero: { model: "constant", reference_area: "0.1963495 ft^2", span: "0.5 ft", chord: "0.5 ft", coefficients: { CD: 0.1 } },
+};
+
+/** The structure the mode selectors ask for (velocity form, vehicle, wind, integrator). */
+function applyModes() {
+  if ($("#velocity-mode").value === "ned") delete draft.initial.velocity;
+  else {
+    delete draft.initial.velocity_ned;
+    const key = $("#velocity-mode").value;
+    const v = draft.initial.velocity ?? {};
+    const speed = v.airspeed ?? v.ground_speed;
+    delete v.airspeed;
+    delete v.ground_speed;
+    if (speed !== undefined) v[key] = speed;
+    draft.initial.velocity = v;
+  }
+  if ($("#vehicle-mode").value === "simple" && draft.vehicle?.models) draft.vehicle = clone(SPHERE);
+  if ($("#vehicle-mode").value === "models" && !draft.vehicle?.models) draft.vehicle = clone(caseBase.vehicle);
+  const wind = $("#wind-mode").value;
+  if (wind === "calm") draft.wind = "calm";
+  else if (wind === "constant" && windMode(draft.wind) !== "constant") draft.wind = { model: "constant", velocity_ned: ["0 m/s", "0 m/s", "0 m/s"] };
+  const method = $("#integrator-mode").value;
+  if (draft.integrator?.method !== method) {
+    draft.integrator = method === "rk4" ? { method, step: "0.01 s" } : { method, rtol: 1e-10, atol: 1e-10 };
+  }
+}
+
+/** The draft's values from the fields of the active modes. */
+function applyValues() {
+  for (const el of activeFields()) {
+    const path = el.dataset.path;
+    if (el.tagName === "SELECT") setPath(draft, path, el.value);
+    else if (el.value.trim() === "") deletePath(draft, path);
+    else setPath(draft, path, parseField(el.value));
+  }
+  syncJson();
+}
+
+function syncJson() {
+  $("#scenario-json").value = JSON.stringify(draft, null, 2);
+}
+
+function renderModels() {
+  const list = $("#model-list");
+  list.replaceChildren();
+  for (const [i, m] of (draft.vehicle?.models ?? []).entries()) {
+    const li = document.createElement("li");
+    const name = document.createElement("code");
+    name.textContent = m.dml ?? JSON.stringify(m);
+    const input = document.createElement("input");
+    input.type = "file";
+    input.accept = ".dml,.xml";
+    input.title = "Replace this model with a DAVE-ML file";
+    input.setAttribute("aria-label", `replace ${m.dml}`);
+    input.addEventListener("change", async () => {
+      const file = input.files[0];
+      if (!file) return;
+      const ref = `upload:${file.name}`;
+      uploads[ref] = await file.text();
+      draft.vehicle.models[i].dml = ref;
+      renderModels();
+      syncJson();
+    });
+    li.append(name, " ", input);
+    list.append(li);
+  }
+}
+
+$("#model-add").addEventListener("change", async (e) => {
+  const file = e.target.files[0];
+  if (!file) return;
+  const ref = `upload:${file.name}`;
+  uploads[ref] = await file.text();
+  draft.vehicle.models.push({ dml: ref });
+  e.target.value = "";
+  renderModels();
+  syncJson();
+});
+
+function clearFieldErrors() {
+  for (const el of $$(".field-error")) el.remove();
+  for (const el of $$("[aria-invalid]")) el.removeAttribute("aria-invalid");
+  $("#editor-error").hidden = true;
+}
+
+/** Put an error beside the field its path names (or the nearest enclosing one). */
+function showFieldError(message) {
+  const m = /^scenario: ([^:]+): ([\s\S]*)$/.exec(message);
+  let path = m?.[1];
+  while (path) {
+    const field = activeFields().find((el) => el.dataset.path === path);
+    if (field) {
+      const note = document.createElement("span");
+      note.className = "field-error";
+      note.role = "alert";
+      note.textContent = m[2];
+      field.setAttribute("aria-invalid", "true");
+      field.closest("label").after(note);
+      field.focus();
+      return;
+    }
+    path = path.includes("[") && /\]$/.test(path) ? path.replace(/\[\d+\]$/, "") : path.includes(".") ? path.replace(/\.[^.]+$/, "") : null;
+  }
+  const box = $("#editor-error");
+  box.textContent = message;
+  box.hidden = false;
+  $("#json-details").open = /^scenario:|JSON/.test(message);
+}
+
+function openEditor() {
+  const id = shown?.id ?? select.value;
+  caseBase = clone(aloft.caseScenario(id));
+  delete caseBase.verification;
+  draft = clone(shown?.edited ?? caseBase);
+  clearFieldErrors();
+  fillModes();
+  fillFields();
+  syncJson();
+  editor.showModal();
+}
+
+$("#edit-open").addEventListener("click", openEditor);
+$("#editor-cancel").addEventListener("click", () => editor.close());
+for (const sel of ["#velocity-mode", "#vehicle-mode", "#wind-mode", "#integrator-mode"]) {
+  $(sel).addEventListener("change", () => {
+    showModes();
+    applyModes();
+    fillFields();
+    syncJson();
+  });
+}
+$("#editor-form").addEventListener("input", (e) => {
+  if (e.target.id === "scenario-json") {
+    try {
+      draft = JSON.parse(e.target.value);
+      fillModes();
+      fillFields();
+      clearFieldErrors();
+    } catch {
+      // finished typing later; Run reports the syntax error
+    }
+  } else if (e.target.dataset.path !== undefined && e.target.type !== "file") {
+    applyValues();
+  }
+});
+$("#editor-reset").addEventListener("click", async () => {
+  uploads = {};
+  editor.close();
+  await show(shown?.id ?? select.value);
+});
+$("#editor-form").addEventListener("submit", async (e) => {
+  e.preventDefault();
+  clearFieldErrors();
+  try {
+    draft = JSON.parse($("#scenario-json").value);
+  } catch (err) {
+    showFieldError(`scenario JSON: ${err.message}`);
+    return;
+  }
+  const id = shown?.id ?? select.value;
+  const unmodified = sameScenario(draft, caseBase) && Object.keys(uploads).length === 0;
+  $("#editor-run").disabled = true;
+  try {
+    if (unmodified) await show(id);
+    else await show(id, clone(draft));
+    editor.close();
+  } catch (err) {
+    setStatus("ready", shown ? verdictText(shown.id, view?.report(), shown.edited) : "");
+    showFieldError(err.message ?? String(err));
+  } finally {
+    $("#editor-run").disabled = false;
+  }
+});
+
+// ---------------------------------------------------------------- start
 
 let resizeTimer = 0;
 window.addEventListener("resize", () => {
   clearTimeout(resizeTimer);
   resizeTimer = setTimeout(() => {
     try {
-      draw();
+      drawAll();
     } catch (e) {
       showError(`Redrawing failed: ${e.message ?? e}`);
     }
   }, 120);
 });
+
+/** The wasm module: its gzip copy when the page has one and the browser can inflate it. */
+async function wasmSource() {
+  if (index.compressed && typeof DecompressionStream === "function") {
+    try {
+      const r = await fetch("pkg/aloft_bg.wasm.gz");
+      if (r.ok) return await new Response(r.body.pipeThrough(new DecompressionStream("gzip"))).arrayBuffer();
+    } catch {
+      // the plain module instead
+    }
+  }
+  return undefined; // wasm-bindgen fetches pkg/aloft_bg.wasm itself
+}
 
 async function main() {
   if (typeof WebAssembly !== "object" || typeof WebAssembly.instantiate !== "function") {
@@ -187,18 +882,20 @@ async function main() {
       "Use a current version of Firefox, Chrome, Safari or Edge.");
     return;
   }
-  try {
-    aloft = await import("./pkg/aloft.js");
-    await aloft.default();
-  } catch (e) {
-    showError(`Could not load aloft's WebAssembly module (pkg/aloft.js): ${e.message ?? e}. ` +
-      "Build the page with `npm run build`.");
-    return;
-  }
   const loaded = await loadIndex();
   if (loaded) {
     index = loaded;
     haveIndex = true;
+  }
+  try {
+    setStatus("loading", "Downloading aloft (WebAssembly)…");
+    aloft = await import("./pkg/aloft.js");
+    const source = await wasmSource();
+    await aloft.default(source ? { module_or_path: source } : undefined);
+  } catch (e) {
+    showError(`Could not load aloft's WebAssembly module (pkg/aloft.js): ${e.message ?? e}. ` +
+      "Build the page with `npm run build`.");
+    return;
   }
   for (const id of aloft.caseIds()) {
     const option = document.createElement("option");
@@ -207,17 +904,28 @@ async function main() {
     option.textContent = `${id} · ${aloft.caseScenario(id).name}${has ? "" : " (no NASA data)"}`;
     select.append(option);
   }
+  for (const fig of $$("figure[data-kind]")) wireFigure(fig);
   select.disabled = false;
-  select.addEventListener("change", () => show(select.value));
+  $("#edit-open").disabled = false;
+  select.addEventListener("change", () => {
+    uploads = {};
+    show(select.value);
+  });
   window.addEventListener("hashchange", () => {
-    const id = caseFromHash();
-    if (id && id !== shown) {
-      select.value = id;
-      show(id);
+    const target = fromHash();
+    if (target && (target.id !== shown?.id || !sameScenario(target.edited, shown?.edited))) {
+      select.value = target.id;
+      show(target.id, target.edited).catch((e) => showError(`The scenario in this link: ${e.message ?? e}`));
     }
   });
-  select.value = caseFromHash() ?? "01";
-  await show(select.value);
+  const target = fromHash() ?? { id: "01", edited: null };
+  select.value = target.id;
+  try {
+    await show(target.id, target.edited);
+  } catch (e) {
+    showError(`The scenario in this link: ${e.message ?? e}`);
+    await show(target.id);
+  }
 }
 
 main().catch((e) => showError(`The page failed: ${e.message ?? e}`));

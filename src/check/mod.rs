@@ -11,6 +11,7 @@
 //! listed files are not all there is `incomplete`. A damaged or foreign file therefore never
 //! widens the family the trajectory is judged against.
 
+mod binary;
 mod compare;
 mod reference;
 mod report;

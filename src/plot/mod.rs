@@ -109,7 +109,7 @@ pub fn channel_figure(
             }
         }
     }
-    let label = |td: &ToolData| format!("NASA sim {}", td.tool);
+    let label = |td: &ToolData| format!("sim {}", td.tool);
     Some(ChannelFigure {
         channel: name.to_string(),
         unit: def.unit.to_string(),
@@ -226,10 +226,15 @@ pub struct TrackFigure {
 /// crosses the date line is split there instead of drawn across the map.
 #[must_use]
 pub fn ground_track(ours: &Recorder, tools: &[ToolData]) -> Option<TrackFigure> {
-    let track = |lon: &[f64], lat: &[f64]| pieces(lon.iter().copied().zip(lat.iter().copied()).map(|(x, y)| (y, x)), true)
+    let track = |lon: &[f64], lat: &[f64]| {
+        pieces(
+            lon.iter().copied().zip(lat.iter().copied()).map(|(x, y)| (y, x)),
+            true,
+        )
         .into_iter()
         .map(|p| p.into_iter().map(|(y, x)| (x, y)).collect())
-        .collect();
+        .collect()
+    };
     let with_track: Vec<&ToolData> = tools
         .iter()
         .filter(|t| t.column("longitude_deg").is_some() && t.column("latitude_deg").is_some())
@@ -243,7 +248,7 @@ pub fn ground_track(ours: &Recorder, tools: &[ToolData]) -> Option<TrackFigure> 
         tools: with_track
             .iter()
             .map(|t| Curve {
-                label: format!("NASA sim {}", t.tool),
+                label: format!("sim {}", t.tool),
                 pieces: track(
                     t.column("longitude_deg").unwrap_or_default(),
                     t.column("latitude_deg").unwrap_or_default(),
@@ -342,15 +347,16 @@ fn padded(lo: f64, hi: f64) -> (f64, f64) {
     (mid - 0.55 * span, mid + 0.55 * span)
 }
 
-/// Tick label for `v` on an axis spanning `span`: enough decimals to tell ticks apart,
-/// scientific notation for very small or large magnitudes.
-fn tick_label(v: f64, span: f64) -> String {
-    let step = span / 5.0;
+/// Tick label for `v` on the axis from `lo` to `hi`: enough decimals to tell ticks apart, and
+/// one format for every tick of the axis (scientific notation, with the same number of digits,
+/// when the axis's magnitude is very small or large).
+fn tick_label(v: f64, lo: f64, hi: f64) -> String {
+    let step = (hi - lo) / 5.0;
     // A tick at zero computed as 1e-21 is zero.
     if step <= 0.0 || v.abs() < 1e-6 * step {
         return "0".into();
     }
-    let magnitude = v.abs().max(step);
+    let magnitude = lo.abs().max(hi.abs()).max(step);
     if !(1e-3..1e6).contains(&magnitude) {
         let digits = ((magnitude / step).log10().ceil().max(0.0) as usize).min(12);
         return format!("{v:.digits$e}");
@@ -380,7 +386,12 @@ fn clip(curve: &Curve, window: Option<(f64, f64)>) -> Vec<Vec<(f64, f64)>> {
         Some((a, z)) => curve
             .pieces
             .iter()
-            .map(|p| p.iter().copied().filter(|q| q.0 >= a && q.0 <= z).collect::<Vec<_>>())
+            .map(|p| {
+                p.iter()
+                    .copied()
+                    .filter(|q| q.0 >= a && q.0 <= z)
+                    .collect::<Vec<_>>()
+            })
             .filter(|p| !p.is_empty())
             .collect(),
     }
@@ -444,9 +455,15 @@ fn header<DB: DrawingBackend>(
     let (w, _) = area.dim_in_pixel();
     let pad = style.font(8.0);
     let row_h = style.font(17.0);
-    let title_font = ("sans-serif", style.font(13.5)).into_font().style(FontStyle::Bold);
-    area.draw(&Text::new(title.to_string(), (pad as i32, style.font(5.0) as i32), title_font))
-        .map_err(err)?;
+    let title_font = ("sans-serif", style.font(13.5))
+        .into_font()
+        .style(FontStyle::Bold);
+    area.draw(&Text::new(
+        title.to_string(),
+        (pad as i32, style.font(5.0) as i32),
+        title_font,
+    ))
+    .map_err(err)?;
     let rows = legend_rows(entries, f64::from(w) - 2.0 * pad, style);
     let top = style.font(24.0);
     let font = ("sans-serif", style.font(11.5)).into_font();
@@ -460,8 +477,11 @@ fn header<DB: DrawingBackend>(
             } else {
                 e.colour.stroke_width(style.px(1.6))
             };
-            area.draw(&PathElement::new(vec![(x0, y as i32), (x0 + style.px(20.0) as i32, y as i32)], swatch))
-                .map_err(err)?;
+            area.draw(&PathElement::new(
+                vec![(x0, y as i32), (x0 + style.px(20.0) as i32, y as i32)],
+                swatch,
+            ))
+            .map_err(err)?;
             area.draw(&Text::new(
                 e.label.clone(),
                 (x0 + style.px(25.0) as i32, (y - style.font(7.0)) as i32),
@@ -482,11 +502,11 @@ fn chart<'a, DB: DrawingBackend + 'a>(
     (x_desc, y_desc): (&str, &str),
     style: &Style,
 ) -> Result<Chart<'a, DB>, String> {
-    let (xs, ys) = (x1 - x0, y1 - y0);
+    let ys = y1 - y0;
     // The y labels' width from the longest label the axis can get, not a fixed margin.
     let longest = [y0, y1, 0.5 * (y0 + y1), y0 + 0.1 * ys, y1 - 0.1 * ys]
         .iter()
-        .map(|v| tick_label(*v, ys).chars().count())
+        .map(|v| tick_label(*v, y0, y1).chars().count())
         .max()
         .unwrap_or(4);
     let y_area = style.font(22.0 + 6.6 * longest as f64);
@@ -505,8 +525,8 @@ fn chart<'a, DB: DrawingBackend + 'a>(
         .y_desc(y_desc)
         .x_labels(6)
         .y_labels(6)
-        .x_label_formatter(&|v| tick_label(*v, xs))
-        .y_label_formatter(&|v| tick_label(*v, ys))
+        .x_label_formatter(&|v| tick_label(*v, x0, x1))
+        .y_label_formatter(&|v| tick_label(*v, y0, y1))
         .label_style(("sans-serif", style.font(11.0)))
         .axis_desc_style(("sans-serif", style.font(11.5)))
         .light_line_style(RGBColor(0xf0, 0xf0, 0xf0))
@@ -554,7 +574,10 @@ fn marks<'a, DB: DrawingBackend + 'a>(
     if let Some((a, b)) = view.selection {
         let shade = RGBColor(0x33, 0x66, 0xcc).mix(0.15).filled();
         chart
-            .draw_series(std::iter::once(Rectangle::new([(a.min(b), y0), (a.max(b), y1)], shade)))
+            .draw_series(std::iter::once(Rectangle::new(
+                [(a.min(b), y0), (a.max(b), y1)],
+                shade,
+            )))
             .map_err(err)?;
     }
     if let Some(t) = view.cursor {
@@ -602,8 +625,16 @@ pub fn draw_values<DB: DrawingBackend>(
         .zip(&fig.tools)
         .filter(|(id, _)| !view.hidden.contains(id))
         .collect();
-    let mut entries = vec![Entry { label: "aloft".into(), colour: OURS, ours: true }];
-    entries.extend(visible.iter().map(|(id, c)| Entry { label: c.label.clone(), colour: colour(id), ours: false }));
+    let mut entries = vec![Entry {
+        label: "aloft".into(),
+        colour: OURS,
+        ours: true,
+    }];
+    entries.extend(visible.iter().map(|(id, c)| Entry {
+        label: c.label.clone(),
+        colour: colour(id),
+        ours: false,
+    }));
     let body = header(area, &format!("{} ({})", fig.channel, fig.unit), &entries, style)?;
     let curves = || visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours));
     let full = bounds(curves(), None);
@@ -612,9 +643,17 @@ pub fn draw_values<DB: DrawingBackend>(
     let ys = padded(lo, hi);
     let mut chart = chart(&body, xs, ys, ("time (s)", &fig.unit), style)?;
     let window = Some(xs);
-    draw_pieces(&mut chart, &clip(&fig.ours, window), OURS.mix(0.45).stroke_width(style.px(4.0)))?;
+    draw_pieces(
+        &mut chart,
+        &clip(&fig.ours, window),
+        OURS.mix(0.45).stroke_width(style.px(4.0)),
+    )?;
     for (id, c) in &visible {
-        draw_pieces(&mut chart, &clip(c, window), colour(id).stroke_width(style.px(1.3)))?;
+        draw_pieces(
+            &mut chart,
+            &clip(c, window),
+            colour(id).stroke_width(style.px(1.3)),
+        )?;
     }
     let mut marked: Vec<(&Curve, RGBColor)> = vec![(&fig.ours, OURS)];
     marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
@@ -641,9 +680,17 @@ pub fn draw_errors<DB: DrawingBackend>(
         .zip(&fig.tool_errors)
         .filter(|(id, _)| !view.hidden.contains(id))
         .collect();
-    let mut entries = vec![Entry { label: fig.error.label.clone(), colour: OURS, ours: false }];
-    entries.extend(visible.iter().map(|(id, c)| Entry { label: c.label.clone(), colour: colour(id), ours: false }));
-    let title = format!("{}: difference from the NASA median ({})", fig.channel, fig.unit);
+    let mut entries = vec![Entry {
+        label: fig.error.label.clone(),
+        colour: OURS,
+        ours: false,
+    }];
+    entries.extend(visible.iter().map(|(id, c)| Entry {
+        label: c.label.clone(),
+        colour: colour(id),
+        ours: false,
+    }));
+    let title = format!("{} − NASA median ({})", fig.channel, fig.unit);
     let body = header(area, &title, &entries, style)?;
     let full = bounds(std::iter::once(&fig.ours), None);
     let xs = x_range(view, (full.0, full.1));
@@ -653,13 +700,24 @@ pub fn draw_errors<DB: DrawingBackend>(
     let ys = padded(lo.min(0.0), hi.max(0.0));
     let mut chart = chart(&body, xs, ys, ("time (s)", &fig.unit), style)?;
     chart
-        .draw_series(std::iter::once(PathElement::new(vec![(xs.0, 0.0), (xs.1, 0.0)], BLACK.mix(0.4).stroke_width(style.px(1.0)))))
+        .draw_series(std::iter::once(PathElement::new(
+            vec![(xs.0, 0.0), (xs.1, 0.0)],
+            BLACK.mix(0.4).stroke_width(style.px(1.0)),
+        )))
         .map_err(err)?;
     let window = Some(xs);
     for (id, c) in &visible {
-        draw_pieces(&mut chart, &clip(c, window), colour(id).stroke_width(style.px(1.3)))?;
+        draw_pieces(
+            &mut chart,
+            &clip(c, window),
+            colour(id).stroke_width(style.px(1.3)),
+        )?;
     }
-    draw_pieces(&mut chart, &clip(&fig.error, window), OURS.stroke_width(style.px(2.0)))?;
+    draw_pieces(
+        &mut chart,
+        &clip(&fig.error, window),
+        OURS.stroke_width(style.px(2.0)),
+    )?;
     let mut marked: Vec<(&Curve, RGBColor)> = vec![(&fig.error, OURS)];
     marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
     marks(&mut chart, view, ys, &marked, style)?;
@@ -684,13 +742,28 @@ pub fn draw_track<DB: DrawingBackend>(
         .zip(&fig.tools)
         .filter(|(id, _)| !hidden.contains(id))
         .collect();
-    let mut entries = vec![Entry { label: "aloft (○ start, ● end)".into(), colour: OURS, ours: true }];
-    entries.extend(visible.iter().map(|(id, c)| Entry { label: c.label.clone(), colour: colour(id), ours: false }));
+    let mut entries = vec![Entry {
+        label: "aloft (○ start, ● end)".into(),
+        colour: OURS,
+        ours: true,
+    }];
+    entries.extend(visible.iter().map(|(id, c)| Entry {
+        label: c.label.clone(),
+        colour: colour(id),
+        ours: false,
+    }));
     let body = header(area, "ground track", &entries, style)?;
-    let (x0, x1, y0, y1) = bounds(visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours)), None);
+    let (x0, x1, y0, y1) = bounds(
+        visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours)),
+        None,
+    );
     let (xs, ys) = (padded(x0, x1), padded(y0, y1));
     let mut chart = chart(&body, xs, ys, ("longitude (deg)", "latitude (deg)"), style)?;
-    draw_pieces(&mut chart, &fig.ours.pieces, OURS.mix(0.45).stroke_width(style.px(4.0)))?;
+    draw_pieces(
+        &mut chart,
+        &fig.ours.pieces,
+        OURS.mix(0.45).stroke_width(style.px(4.0)),
+    )?;
     for (id, c) in &visible {
         draw_pieces(&mut chart, &c.pieces, colour(id).stroke_width(style.px(1.3)))?;
     }
@@ -764,30 +837,59 @@ mod tests {
         let r = readout(rec, &tools, "altitudeMsl_ft", None, t5 + 0.4 * (t6 - t5)).unwrap();
         assert_eq!(r.t, t5);
         assert_eq!(r.aloft, alt[5]);
-        assert_eq!(r.tools.iter().map(|v| v.value.unwrap()).collect::<Vec<_>>(), [alt[5] + 1.0, alt[5] + 2.0, alt[5] + 6.0]);
+        assert_eq!(
+            r.tools.iter().map(|v| v.value.unwrap()).collect::<Vec<_>>(),
+            [alt[5] + 1.0, alt[5] + 2.0, alt[5] + 6.0]
+        );
         assert_eq!(r.median, Some(alt[5] + 2.0));
-        assert_eq!(readout(rec, &tools, "altitudeMsl_ft", None, t5 + 0.6 * (t6 - t5)).unwrap().t, t6);
+        assert_eq!(
+            readout(rec, &tools, "altitudeMsl_ft", None, t5 + 0.6 * (t6 - t5))
+                .unwrap()
+                .t,
+            t6
+        );
         assert_eq!(readout(rec, &tools, "altitudeMsl_ft", None, -5.0).unwrap().t, 0.0);
-        assert_eq!(readout(rec, &tools, "altitudeMsl_ft", None, 1e9).unwrap().t, *rec.time().last().unwrap());
+        assert_eq!(
+            readout(rec, &tools, "altitudeMsl_ft", None, 1e9).unwrap().t,
+            *rec.time().last().unwrap()
+        );
         assert!(readout(rec, &tools, "altitudeMsl_ft", None, f64::NAN).is_none());
         assert!(readout(rec, &tools, "no_such_channel", None, 0.0).is_none());
     }
 
     #[test]
     fn windows_clip_curves_and_the_cursor_reads_between_points() {
-        let c = Curve { label: "c".into(), pieces: vec![vec![(0.0, 0.0), (1.0, 10.0), (2.0, 20.0)], vec![(3.0, -5.0)]] };
+        let c = Curve {
+            label: "c".into(),
+            pieces: vec![vec![(0.0, 0.0), (1.0, 10.0), (2.0, 20.0)], vec![(3.0, -5.0)]],
+        };
         assert_eq!(clip(&c, Some((0.5, 2.5))), vec![vec![(1.0, 10.0), (2.0, 20.0)]]);
         assert_eq!(clip(&c, None), c.pieces);
         assert_eq!(value_at(&c, 1.5), Some(15.0));
         assert_eq!(value_at(&c, 2.0), Some(20.0));
         assert_eq!(value_at(&c, 2.5), None);
-        assert_eq!(bounds(std::iter::once(&c), Some((0.5, 1.5))), (1.0, 1.0, 10.0, 10.0));
+        assert_eq!(
+            bounds(std::iter::once(&c), Some((0.5, 1.5))),
+            (1.0, 1.0, 10.0, 10.0)
+        );
     }
 
     #[test]
     fn legend_rows_wrap_to_the_width() {
-        let e = |l: &str| Entry { label: l.into(), colour: OURS, ours: false };
-        let entries: Vec<Entry> = ["aloft", "NASA sim 01", "NASA sim 02", "NASA sim 03", "NASA sim 04"].map(e).into();
+        let e = |l: &str| Entry {
+            label: l.into(),
+            colour: OURS,
+            ours: false,
+        };
+        let entries: Vec<Entry> = [
+            "aloft",
+            "NASA sim 01",
+            "NASA sim 02",
+            "NASA sim 03",
+            "NASA sim 04",
+        ]
+        .map(e)
+        .into();
         let style = Style { scale: 1.0 };
         assert_eq!(legend_rows(&entries, 2000.0, &style).len(), 1);
         let narrow = legend_rows(&entries, 300.0, &style);
@@ -820,11 +922,14 @@ mod tests {
 
     #[test]
     fn tick_labels_tell_ticks_apart() {
-        assert_eq!(tick_label(90.0, 1e-6), "90.0000000");
-        assert_eq!(tick_label(12.5, 30.0), "12");
-        assert_eq!(tick_label(0.25, 1.0), "0.2");
-        assert_eq!(tick_label(3.0e-5, 1e-4), "3.0e-5");
-        assert_eq!(tick_label(0.0, 1.0), "0");
-        assert_eq!(tick_label(-2e-21, 1e-5), "0");
+        assert_eq!(tick_label(90.0, 90.0 - 5e-7, 90.0 + 5e-7), "90.0000000");
+        assert_eq!(tick_label(12.5, 0.0, 30.0), "12");
+        assert_eq!(tick_label(0.25, 0.0, 1.0), "0.2");
+        assert_eq!(tick_label(3.0e-5, 0.0, 1e-4), "3.0e-5");
+        assert_eq!(tick_label(0.0, 0.0, 1.0), "0");
+        assert_eq!(tick_label(-2e-21, -5e-6, 5e-6), "0");
+        // One format per axis: 2e-4 on an axis to 4.4e-4 is written as its 4.0e-4 is.
+        assert_eq!(tick_label(2e-4, -4.4e-4, 4.4e-4), "2.0e-4");
+        assert_eq!(tick_label(4e-4, -4.4e-4, 4.4e-4), "4.0e-4");
     }
 }

@@ -1070,12 +1070,10 @@ fn parse_initial(o: Obj) -> Result<InitialConditions> {
         }
     };
     let (v_ned, velocity_frame) = match (o.get("velocity_ned"), o.opt_obj("velocity")?) {
-        (Some(_), Some(_)) => {
-            return Err(o.err(
-                "velocity",
-                "give either velocity_ned (NED components) or velocity (speed, heading, flight path), not both",
-            ))
-        }
+        (Some(_), Some(_)) => return Err(o.err(
+            "velocity",
+            "give either velocity_ned (NED components) or velocity (speed, heading, flight path), not both",
+        )),
         (_, Some(v)) => parse_velocity(v, euler.x)?,
         (_, None) => (o.opt_vec3("velocity_ned", D::Speed)?, VelocityFrame::Ground),
     };
@@ -1125,7 +1123,12 @@ fn parse_velocity(v: Obj, yaw: f64) -> Result<(DVec3, VelocityFrame)> {
         return Err(angle_range(&v, "flight_path", gamma, "[-90, 90]"));
     }
     let accepted = [key, "heading", "flight_path"];
-    let v_ned = speed * DVec3::new(gamma.cos() * heading.cos(), gamma.cos() * heading.sin(), -gamma.sin());
+    let v_ned = speed
+        * DVec3::new(
+            gamma.cos() * heading.cos(),
+            gamma.cos() * heading.sin(),
+            -gamma.sin(),
+        );
     v.finish(&accepted)?;
     Ok((v_ned, frame))
 }

@@ -1217,7 +1217,10 @@ impl Grid {
         for _ in 0..=9 {
             let n = (h * den as f64).round();
             if n >= 1.0 && n < 2f64.powi(31) && n / den as f64 == h {
-                return Self { h, fraction: Some((n as u64, den)) };
+                return Self {
+                    h,
+                    fraction: Some((n as u64, den)),
+                };
             }
             den *= 10;
         }

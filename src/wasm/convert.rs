@@ -229,6 +229,52 @@ pub fn files(v: &JsValue, id: &str) -> Result<Vec<(String, String)>, JsError> {
     Ok(out)
 }
 
+/// A NASA tool file as the page has it: the CSV text, or the compact binary form
+/// ([`crate::check::ToolData::to_binary`]).
+pub enum ToolFile {
+    /// CSV text.
+    Text(String),
+    /// The compact binary form.
+    Binary(Vec<u8>),
+}
+
+/// Case `id`'s NASA files as [`files`] takes them, where each value may also be a `Uint8Array`
+/// of the compact binary form.
+pub fn tool_files(v: &JsValue, id: &str) -> Result<Vec<(String, ToolFile)>, JsError> {
+    if v.is_null() || v.is_undefined() {
+        return Ok(Vec::new());
+    }
+    if !is_plain_object(v) {
+        return Err(JsError::new(
+            "files: expected a plain object of { fileName: csvText | Uint8Array }",
+        ));
+    }
+    let mut out = Vec::new();
+    for (name, value) in entries(v, "files").map_err(|e| JsError::new(&e.to_string()))? {
+        if crate::check::tool_from_file_name(id, &name).is_none() {
+            return Err(JsError::new(&format!(
+                "files: '{name}' is not one of case {id}'s NASA files (Atmos_{id}_sim_<nn>.csv)"
+            )));
+        }
+        let file = match value.as_string() {
+            Some(text) => ToolFile::Text(text),
+            None => ToolFile::Binary(
+                uint8_array(&value, &format!("files['{name}']"))
+                    .map_err(|_| {
+                        JsError::new(&format!(
+                            "files['{name}']: expected the file's CSV text or its compact binary form (a Uint8Array), got {}",
+                            kind(&value)
+                        ))
+                    })?
+                    .to_vec(),
+            ),
+        };
+        out.push((name, file));
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    Ok(out)
+}
+
 /// A string argument, or an `Error` naming the argument when JS passed something else
 /// (wasm-bindgen's own `&str` conversion would trap on a number).
 pub fn string_arg(v: &JsValue, what: &str) -> Result<String, JsError> {

@@ -6,7 +6,7 @@ use plotters_canvas::CanvasBackend;
 use wasm_bindgen::prelude::*;
 use web_sys::HtmlCanvasElement;
 
-use super::convert::{files, model_files, string_arg, to_js, to_json};
+use super::convert::{model_files, string_arg, to_js, to_json, tool_files, ToolFile};
 use super::{js_error, now_ms};
 use crate::check::{self, CaseReport, DataReport, ToolData, VerificationSpec};
 use crate::plot::{self, channel_figure, ground_track, ChannelFigure, Layout, Style, View};
@@ -45,14 +45,18 @@ fn view_arg(v: &JsValue) -> Result<View, JsError> {
         if x.is_finite() {
             Ok(x)
         } else {
-            Err(JsError::new(&format!("view.{what} must be a finite number of seconds, got {x}")))
+            Err(JsError::new(&format!(
+                "view.{what} must be a finite number of seconds, got {x}"
+            )))
         }
     };
     let window = match a.window {
         Some([t0, t1]) => {
             let (t0, t1) = (finite(t0, "window")?, finite(t1, "window")?);
             if t1 <= t0 {
-                return Err(JsError::new(&format!("view.window must be [t0, t1] with t0 < t1, got [{t0}, {t1}]")));
+                return Err(JsError::new(&format!(
+                    "view.window must be [t0, t1] with t0 < t1, got [{t0}, {t1}]"
+                )));
             }
             Some((t0, t1))
         }
@@ -71,26 +75,38 @@ fn view_arg(v: &JsValue) -> Result<View, JsError> {
 
 /// The files that read, and a notice for each that does not: a damaged reference file
 /// leaves its tool out of the comparison instead of failing the whole case.
-fn readable(spec: &VerificationSpec, given: Vec<(String, String)>) -> (Vec<ToolData>, Vec<String>, Vec<String>) {
+fn readable(
+    spec: &VerificationSpec,
+    given: Vec<(String, ToolFile)>,
+) -> (Vec<ToolData>, Vec<String>, Vec<String>) {
     let mut reduced = spec.clone();
     reduced.files.clear();
     let (mut tools, mut bad, mut notices) = (Vec::new(), Vec::new(), Vec::new());
-    for (name, text) in given {
-        match check::vet(&reduced, &[(name.clone(), text)]) {
-            Ok((t, _)) => tools.extend(t),
+    for (name, file) in given {
+        let read = match file {
+            ToolFile::Text(text) => check::vet(&reduced, &[(name.clone(), text)]).map(|(t, _)| t),
+            ToolFile::Binary(bytes) => {
+                let tool = check::tool_from_file_name(&spec.id, &name).unwrap_or_default();
+                ToolData::from_binary(&tool, &name, &bytes).map(|t| vec![t])
+            }
+        };
+        match read {
+            Ok(t) => tools.extend(t),
             Err(e) => {
                 notices.push(format!("{name} could not be read and is left out: {e}"));
                 bad.push(name);
             }
         }
     }
+    tools.sort_by(|a, b| a.tool.cmp(&b.tool));
     (tools, bad, notices)
 }
 
 #[wasm_bindgen]
 impl CaseView {
     /// Run case `id` (its NASA model files in `models`, see `caseModelFiles`) and verify it
-    /// against `files` (`{ fileName: csvText }`; may be empty).
+    /// against `files` (`{ fileName: csvText }`, or with `vetted` also the compact binary
+    /// form `aloft web-data` writes, as a `Uint8Array`; may be empty).
     ///
     /// `vetted` is what `aloft web-data` found when it checked NASA's original files against
     /// the case's SHA-256 pins (the page's files are reduced copies of the ones that matched,
@@ -101,17 +117,30 @@ impl CaseView {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "ToolFiles")] tool_files: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "Record<string, string | Uint8Array>")] tool_files_arg: JsValue,
         #[wasm_bindgen(unchecked_param_type = "DataReport | undefined")] vetted: JsValue,
         #[wasm_bindgen(unchecked_param_type = "ModelFiles")] models: JsValue,
     ) -> Result<CaseView, JsError> {
         let id = string_arg(&id, "CaseView: id")?;
-        let files = files(&tool_files, &id)?;
+        let files = tool_files(&tool_files_arg, &id)?;
         let models = model_files(&models, "CaseView: models")?;
         let case = check::case(&id, &models).map_err(js_error)?;
         let mut notices = Vec::new();
         let (tools, data) = if vetted.is_undefined() || vetted.is_null() {
-            check::vet(&case.spec, &files).map_err(js_error)?
+            // NASA's own files: checked against the case's pins, as verifyCase does.
+            let mut texts = Vec::new();
+            for (name, file) in files {
+                match file {
+                    ToolFile::Text(text) => texts.push((name, text)),
+                    ToolFile::Binary(_) => {
+                        return Err(JsError::new(&format!(
+                            "files['{name}']: the compact binary form is the page's reduced copy, which cannot match \
+                             the case's SHA-256 pins; give it with the `vetted` report of the original files"
+                        )))
+                    }
+                }
+            }
+            check::vet(&case.spec, &texts).map_err(js_error)?
         } else {
             let value = to_json(&vetted, "vetted").map_err(js_error)?;
             let mut data: DataReport =
@@ -119,8 +148,12 @@ impl CaseView {
             let given: Vec<String> = files.iter().map(|f| f.0.clone()).collect();
             let (tools, bad, read_notices) = readable(&case.spec, files);
             notices = read_notices;
-            let absent: Vec<String> =
-                data.used.iter().filter(|f| !given.contains(f) || bad.contains(f)).cloned().collect();
+            let absent: Vec<String> = data
+                .used
+                .iter()
+                .filter(|f| !given.contains(f) || bad.contains(f))
+                .cloned()
+                .collect();
             for f in &absent {
                 if !given.contains(f) {
                     notices.push(format!("{f} did not load and is left out"));
@@ -324,7 +357,9 @@ impl CaseView {
     fn figure(&self, channel: &JsValue, what: &str) -> Result<ChannelFigure, JsError> {
         let channel = string_arg(channel, &format!("{what}: channel"))?;
         channel_figure(self.recorder(), &self.tools, &channel, self.spec.as_ref()).ok_or_else(|| {
-            JsError::new(&format!("{what}: channel '{channel}' is not one aloft records in this run"))
+            JsError::new(&format!(
+                "{what}: channel '{channel}' is not one aloft records in this run"
+            ))
         })
     }
 }

@@ -3,13 +3,15 @@
 // and checks what a user sees. Saves a screenshot to artifacts/.
 import { test, before, after } from "node:test";
 import assert from "node:assert/strict";
-import { existsSync, mkdirSync, readFileSync } from "node:fs";
+import { execFileSync } from "node:child_process";
+import { existsSync, mkdirSync, mkdtempSync, readFileSync, rmSync, writeFileSync } from "node:fs";
+import { tmpdir } from "node:os";
 import path from "node:path";
 import { fileURLToPath } from "node:url";
 
 import { chromium } from "playwright-core";
 import { serve } from "../../tools/serve.mjs";
-import { caseIds, caseScenario, verifyCase } from "../../pkg/index.js";
+import { Simulation, caseIds, caseScenario, verifyCase } from "../../pkg/index.js";
 import { caseFiles, caseModels, dataDir } from "../../examples/node/nasa.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
@@ -59,21 +61,55 @@ async function settled(page) {
   return page.evaluate(() => ({ status: document.body.dataset.status, text: document.querySelector("#status").textContent }));
 }
 
-/** Per canvas: its size and how much of it is drawn (not white), and whether aloft's red is there. */
-function canvasStats(page) {
-  return page.$$eval("canvas", (canvases) =>
-    canvases.map((c) => {
+/**
+ * Per figure on screen: its canvas size, how much of it is drawn (not white), how many pixels
+ * have aloft's colour (its wide translucent red line: 50 % of #d62728 on white) and how many
+ * have the colour of tool `tool` (default "01").
+ */
+function canvasStats(page, tool = "#e69f00") {
+  return page.$$eval("figure[data-kind]", (figures, tool) => {
+    const [tr, tg, tb] = [1, 3, 5].map((i) => parseInt(tool.slice(i, i + 2), 16));
+    return figures.filter((f) => f.offsetParent !== null).map((f) => {
+      const c = f.querySelector("canvas");
       const { data } = c.getContext("2d").getImageData(0, 0, c.width, c.height);
       let ink = 0;
       let red = 0;
+      let toolPixels = 0;
       for (let i = 0; i < data.length; i += 4) {
         const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
         if (r < 235 || g < 235 || b < 235) ink++;
-        if (r > 180 && g < 80 && b < 80) red++;
+        if ((r > 215 && r - g > 60 && Math.abs(g - b) < 14) || (r > 180 && g < 80 && b < 80)) red++;
+        if (Math.abs(r - tr) < 6 && Math.abs(g - tg) < 6 && Math.abs(b - tb) < 6) toolPixels++;
       }
-      return { name: c.dataset.channel ?? "track", width: c.width, height: c.height, ink: ink / (c.width * c.height), red };
-    }),
-  );
+      return { name: `${f.dataset.kind}:${f.dataset.channel ?? "track"}`, width: c.width, height: c.height, ink: ink / (c.width * c.height), red, tool: toolPixels };
+    });
+  }, tool);
+}
+
+/** A point inside figure `selector`'s plotting area, at fraction `fx` of its width, in page coordinates. */
+async function plotPoint(page, selector, fx, fy = 0.5) {
+  return page.$eval(selector, (fig, [fx, fy]) => {
+    const c = fig.querySelector("canvas").getBoundingClientRect();
+    // The plotting area is what the last draw returned; the page keeps it for the pointer.
+    const l = fig.dataset.layout ? JSON.parse(fig.dataset.layout) : null;
+    const left = c.left + (l ? l.left : 0.15 * c.width);
+    const right = c.left + (l ? l.right : 0.95 * c.width);
+    const top = c.top + (l ? l.top : 0.2 * c.height);
+    const bottom = c.top + (l ? l.bottom : 0.85 * c.height);
+    return { x: left + fx * (right - left), y: top + fy * (bottom - top) };
+  }, [fx, fy]);
+}
+
+/** Value of column `name` in the row of a NASA CSV whose time is exactly `t`, or undefined. */
+function csvValueAt(text, name, t) {
+  const lines = text.replace(/^\uFEFF/, "").trim().split(/\r?\n/);
+  const header = lines[0].split(",").map((h) => h.trim());
+  const [ti, ci] = [header.indexOf("time"), header.indexOf(name)];
+  for (const line of lines.slice(1)) {
+    const f = line.split(",");
+    if (Number(f[ti]) === t) return Number(f[ci]);
+  }
+  return undefined;
 }
 
 test("every defined case is drawn, with the verification the Node API computes", async () => {
@@ -103,8 +139,16 @@ test("every defined case is drawn, with the verification the Node API computes",
     }
     for (const c of await canvasStats(page)) {
       assert.ok(c.ink > 0.02, `case ${id}, ${c.name}: canvas is blank (${(c.ink * 100).toFixed(2)} % drawn)`);
-      assert.ok(c.red > 50, `case ${id}, ${c.name}: aloft's curve is missing`);
+      // A track that stays over one point is its start and end marks only.
+      assert.ok(c.red > (c.name.startsWith("track") ? 100 : 300), `case ${id}, ${c.name}: aloft's curve is missing (${c.red} px)`);
     }
+    // Plots first: the first figure starts near the top, above the table.
+    const [figTop, tableTop] = await page.evaluate(() => [
+      document.querySelector("figure[data-kind]").getBoundingClientRect().top + scrollY,
+      document.querySelector("#summary").getBoundingClientRect().top + scrollY,
+    ]);
+    assert.ok(figTop < 420, `case ${id}: the first figure starts ${figTop} px down`);
+    assert.ok(figTop < tableTop || !WITH_DATA.includes(id), `case ${id}: the table comes after the figures`);
     if (id === "09" || id === "15") {
       mkdirSync(path.join(root, "artifacts"), { recursive: true });
       await page.screenshot({ path: path.join(root, `artifacts/page-case-${id}.png`), fullPage: true });
@@ -164,7 +208,7 @@ test("resizing the window redraws the plots at the new size", async () => {
   const css = await page.$eval("canvas", (c) => [Math.round(c.clientWidth * devicePixelRatio), Math.round(c.clientHeight * devicePixelRatio)]);
   assert.notEqual(narrow[0].width, wide[0].width);
   assert.deepEqual([narrow[0].width, narrow[0].height], css, "the canvas matches its new on-screen size");
-  for (const c of narrow) assert.ok(c.ink > 0.02 && c.red > 50, `${c.name} after resize`);
+  for (const c of narrow) assert.ok(c.ink > 0.02 && c.red > 300, `${c.name} after resize`);
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -178,5 +222,315 @@ test("a browser without WebAssembly gets a clear message", async () => {
   const { status } = await settled(page);
   assert.equal(status, "error");
   assert.match(await page.textContent("#message"), /does not support WebAssembly/);
+  await page.close();
+});
+
+test("the readout shows aloft's recorded value and each tool's NASA value at the time under the pointer", async () => {
+  const { page, errors } = await open({ viewport: { width: 1400, height: 1000 } });
+  await page.goto(`${base}#case=09`);
+  assert.equal((await settled(page)).status, "ready");
+  const sim = Simulation.fromCase("09", caseModels(dataDir(), "09"));
+  sim.run();
+  const times = sim.channel("time");
+  const nasa = caseFiles(dataDir(), "09");
+  for (const [channel, fx] of [["altitudeMsl_ft", 0.37], ["eulerAngle_deg_Pitch", 0.81], ["longitude_deg", 0.12]]) {
+    const fig = `figure[data-kind=values][data-channel=${channel}]`;
+    await page.$eval(fig, (f) => f.scrollIntoView({ block: "center" }));
+    const p = await plotPoint(page, fig, fx);
+    await page.mouse.move(p.x, p.y);
+    await page.waitForFunction((c) => !document.querySelector("#readout").hidden && document.querySelector("#readout").dataset.figure === `values:${c}`, channel);
+    const r = JSON.parse(await page.$eval("#readout", (e) => e.dataset.json));
+    const k = times.indexOf(r.t);
+    assert.ok(k >= 0, `${channel}: readout time ${r.t} is an output time`);
+    // The pointer's time, to within half an output step.
+    const expected = fx * times.at(-1);
+    assert.ok(Math.abs(r.t - expected) <= 0.05 + 1e-9 + times.at(-1) / 500, `${channel}: t = ${r.t}, pointer at ${expected}`);
+    assert.equal(r.aloft, sim.channel(channel)[k], `${channel}: aloft at t = ${r.t}`);
+    assert.ok(r.tools.length >= 4);
+    for (const { tool, value } of r.tools) {
+      const text = nasa[`Atmos_09_sim_${tool}.csv`];
+      const atRow = csvValueAt(text, channel, r.t);
+      if (atRow !== undefined) assert.equal(value, atRow, `${channel}: sim ${tool} at t = ${r.t}`);
+    }
+    const shown = await page.textContent("#readout");
+    assert.match(shown, new RegExp(`${channel} at t = `));
+  }
+  // Leaving the figure hides it.
+  await page.mouse.move(5, 5);
+  await page.waitForFunction(() => document.querySelector("#readout").hidden);
+  sim.free();
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("dragging zooms every time figure, the wheel zooms, and the reset shows the whole run", async () => {
+  const { page, errors } = await open({ viewport: { width: 1400, height: 1000 } });
+  await page.goto(`${base}#case=09`);
+  await settled(page);
+  const fig = "figure[data-kind=values][data-channel=altitudeMsl_ft]";
+  await page.$eval(fig, (f) => f.scrollIntoView({ block: "center" }));
+  assert.equal(await page.isDisabled("#zoom-reset"), true);
+  const before = await page.evaluate(() => (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null));
+  assert.equal(before, null);
+  const a = await plotPoint(page, fig, 0.25);
+  const b = await plotPoint(page, fig, 0.5);
+  await page.mouse.move(a.x, a.y);
+  await page.mouse.down();
+  await page.mouse.move((a.x + b.x) / 2, a.y, { steps: 4 });
+  await page.mouse.move(b.x, b.y, { steps: 4 });
+  await page.mouse.up();
+  const w = await page.evaluate(() => (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null));
+  assert.ok(Math.abs(w[0] - 7.5) < 0.2 && Math.abs(w[1] - 15) < 0.2, `window ${w}`);
+  assert.equal(await page.isDisabled("#zoom-reset"), false);
+  // Every time figure now spans the window.
+  const spans = await page.evaluate(() => [...document.querySelectorAll("figure[data-kind=values], figure[data-kind=errors]")]
+    .map((f) => JSON.parse(f.dataset.layout)).map((l) => [l.x0, l.x1]));
+  for (const [x0, x1] of spans) assert.deepEqual([x0, x1], w);
+  // The wheel zooms in further around the pointer.
+  const m = await plotPoint(page, fig, 0.5);
+  await page.mouse.move(m.x, m.y);
+  await page.mouse.wheel(0, -200);
+  await page.waitForFunction((w) => { const v = (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null); return v && v[1] - v[0] < w[1] - w[0] - 1e-9; }, w);
+  const z = await page.evaluate(() => (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null));
+  assert.ok(z[0] > w[0] && z[1] < w[1], `wheel window ${z} inside ${w}`);
+  await page.click("#zoom-reset");
+  assert.equal(await page.evaluate(() => (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null)), null);
+  const l = await page.evaluate((s) => JSON.parse(document.querySelector(s).dataset.layout), fig);
+  assert.deepEqual([l.x0, l.x1], [0, 30]);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("each NASA tool can be hidden and shown, on every figure", async () => {
+  const { page, errors } = await open({ viewport: { width: 1400, height: 1000 } });
+  await page.goto(`${base}#case=02`);
+  await settled(page);
+  const tools = await page.$$eval("#tool-list input", (i) => i.map((x) => x.value));
+  assert.deepEqual(tools, verifyCase("02", caseFiles(dataDir(), "02"), caseModels(dataDir(), "02")).tools);
+  // The last tool is drawn last, so where the tools agree to the pixel its curve is the one on top.
+  const last = tools.at(-1);
+  const colour = await page.$$eval("#tool-list .swatch", (s) => getComputedStyle(s.at(-1)).backgroundColor);
+  const hex = `#${colour.match(/\d+/g).slice(0, 3).map((v) => Number(v).toString(16).padStart(2, "0")).join("")}`;
+  const shown = await canvasStats(page, hex);
+  const values = shown.filter((c) => !c.name.startsWith("track"));
+  // Visible over aloft's line wherever it is not under another tool's (the altitude always is).
+  assert.ok(shown.find((c) => c.name === "values:altitudeMsl_ft").tool > 150, `sim ${last} on the altitude figure`);
+  assert.ok(values.filter((c) => c.tool > 150).length >= values.length / 2, `sim ${last} is drawn on the time figures: ${values.map((c) => c.tool)}`);
+  await page.uncheck(`#tool-list input[value="${last}"]`);
+  const off = await canvasStats(page, hex);
+  for (const c of off) assert.ok(c.tool < 5, `${c.name}: sim ${last} is hidden (${c.tool} px left)`);
+  await page.check(`#tool-list input[value="${last}"]`);
+  const again = await canvasStats(page, hex);
+  assert.deepEqual(again.map((c) => c.tool), shown.map((c) => c.tool));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("downloads: aloft's run as CSV, the report as JSON, and each figure as PNG", async () => {
+  const { page, errors } = await open({ acceptDownloads: true });
+  await page.goto(`${base}#case=09`);
+  await settled(page);
+  const fetchDownload = async (click) => {
+    const [d] = await Promise.all([page.waitForEvent("download"), click()]);
+    return { name: d.suggestedFilename(), bytes: readFileSync(await d.path()) };
+  };
+  const csv = await fetchDownload(() => page.click("#download-csv"));
+  assert.equal(csv.name, "aloft-case-09.csv");
+  const sim = Simulation.fromCase("09", caseModels(dataDir(), "09"));
+  sim.run();
+  assert.equal(csv.bytes.toString("utf8"), sim.toCsv(), "the page's CSV is the run's, as `aloft run --csv` writes it");
+  sim.free();
+  const report = await fetchDownload(() => page.click("#download-report"));
+  const r = JSON.parse(report.bytes.toString("utf8"));
+  const node = verifyCase("09", caseFiles(dataDir(), "09"), caseModels(dataDir(), "09"));
+  assert.equal(r.id, "09");
+  assert.equal(r.digest, node.digest);
+  assert.deepEqual(r.channels.map((c) => [c.name, c.pass, c.distance, c.diameter]), node.channels.map((c) => [c.name, c.pass, c.distance, c.diameter]));
+  const png = await fetchDownload(() => page.click("figure[data-kind=values][data-channel=altitudeMsl_ft] .png"));
+  assert.equal(png.name, "aloft-case-09-altitudeMsl_ft.png");
+  assert.deepEqual([...png.bytes.subarray(0, 8)], [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a]);
+  const [w, h] = [png.bytes.readUInt32BE(16), png.bytes.readUInt32BE(20)];
+  const size = await page.$eval("figure[data-kind=values][data-channel=altitudeMsl_ft] canvas", (c) => [c.width, c.height]);
+  assert.deepEqual([w, h], size);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("the scenario editor runs an edited case in the browser exactly as the CLI does, and shares it by URL", async () => {
+  const { page, errors } = await open({ acceptDownloads: true, viewport: { width: 1400, height: 1000 } });
+  await page.goto(`${base}#case=09`);
+  await settled(page);
+  await page.click("#edit-open");
+  // A bare number where degrees were meant: the error says so, beside the field.
+  await page.fill('[data-path="initial.latitude"]', "45");
+  await page.click("#editor-run");
+  await page.waitForSelector(".field-error");
+  const note = await page.$eval(".field-error", (e) => [e.previousElementSibling.querySelector("input").dataset.path, e.textContent]);
+  assert.equal(note[0], "initial.latitude");
+  assert.match(note[1], /bare number is SI, radians/);
+  assert.equal(await page.$eval("#editor", (d) => d.open), true, "the editor stays open on an error");
+  // An edit that runs: a higher start, a west wind, a speed instead of NED components.
+  await page.fill('[data-path="initial.latitude"]', "10 deg");
+  await page.fill('[data-path="initial.altitude"]', "1500 ft");
+  await page.selectOption("#wind-mode", "constant");
+  await page.fill('[data-path="wind.velocity_ned[1]"]', "15 knots");
+  await page.selectOption("#velocity-mode", "ground_speed");
+  await page.fill('[data-path="initial.velocity.ground_speed"]', "1200 ft/s");
+  await page.fill('[data-path="initial.velocity.flight_path"]', "40 deg");
+  await page.click("#editor-run");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 09, edited:"));
+  const { status } = await settled(page);
+  assert.equal(status, "ready");
+  assert.equal(await page.$eval("#editor", (d) => d.open), false);
+  assert.ok(await page.isHidden("#errors"), "an edited scenario has no NASA comparison");
+  assert.match(await page.textContent("#verdict"), /Edited scenario, run on its own/);
+  const hash = await page.evaluate(() => location.hash);
+  assert.match(hash, /^#case=09&scenario=/);
+  const edited = JSON.parse(Buffer.from(new URLSearchParams(hash.slice(1)).get("scenario"), "base64url").toString("utf8"));
+  assert.equal(edited.initial.altitude, "1500 ft");
+  assert.deepEqual(edited.initial.velocity, { ground_speed: "1200 ft/s", flight_path: "40 deg" });
+  for (const c of await canvasStats(page)) assert.ok(c.red > 300, `${c.name} drawn`);
+  const [d] = await Promise.all([page.waitForEvent("download"), page.click("#download-csv")]);
+  const csv = readFileSync(await d.path(), "utf8");
+  // The CLI, on the same scenario.
+  const work = mkdtempSync(path.join(tmpdir(), "aloft-editor-"));
+  try {
+    writeFileSync(path.join(work, "edited.json"), JSON.stringify(edited));
+    const cli = path.join(root, "target/release/aloft");
+    execFileSync(cli, ["run", path.join(work, "edited.json"), "--data", dataDir(), "--csv", path.join(work, "cli.csv")], { stdio: "pipe" });
+    assert.equal(csv, readFileSync(path.join(work, "cli.csv"), "utf8"), "the page's run of the edited scenario equals the CLI's");
+  } finally {
+    rmSync(work, { recursive: true, force: true });
+  }
+  // The URL brings the edited scenario back.
+  const again = await browser.newPage();
+  await again.goto(`${base}${hash}`);
+  await again.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 09, edited:"));
+  assert.equal((await settled(again)).status, "ready");
+  await again.close();
+  // Back to the case: verified again.
+  await page.click("#edit-open");
+  await page.click("#editor-reset");
+  await page.waitForFunction(() => /^Case 09 (passes|FAILS)/.test(document.querySelector("#status").textContent));
+  assert.equal(await page.evaluate(() => location.hash), "#case=09");
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("an unmodified case run from the editor is verified against NASA's data", async () => {
+  const { page, errors } = await open();
+  await page.goto(`${base}#case=06`);
+  await settled(page);
+  await page.click("#edit-open");
+  await page.click("#editor-run");
+  await page.waitForFunction(() => /^Case 06 (passes|FAILS)/.test(document.querySelector("#status").textContent));
+  assert.match(await page.textContent("#case-title"), /^Case 06: /);
+  assert.ok(await page.isVisible("#errors"));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("a missing NASA file leaves its tool out, with a notice, and the case is verified against the rest", async () => {
+  const { page, errors } = await open();
+  await page.route(/\/data\/09\/Atmos_09_sim_03\.(csv|bin)(\.gz)?$/, (route) => route.fulfill({ status: 404, body: "not found" }));
+  await page.goto(`${base}#case=09`);
+  const { status, text } = await settled(page);
+  assert.equal(status, "ready");
+  assert.match(text, /^Case 09 incomplete: \d+\/\d+ channels pass against the NASA sims 01, 02, 04, 05, 06 that loaded \(missing: Atmos_09_sim_03\.csv\)/);
+  assert.ok(await page.isVisible("#notices"));
+  assert.match(await page.textContent("#notices"), /Atmos_09_sim_03\.csv did not load/);
+  assert.deepEqual(await page.$$eval("#tool-list input", (i) => i.map((x) => x.value)), ["01", "02", "04", "05", "06"]);
+  // The comparison with the tools that remain is the Node API's on the same files.
+  const files = caseFiles(dataDir(), "09");
+  delete files["Atmos_09_sim_03.csv"];
+  const node = verifyCase("09", files, caseModels(dataDir(), "09"));
+  const rows = await page.$$eval("#summary-table tbody tr", (r) => r.map((x) => [x.dataset.channel, x.dataset.pass]));
+  assert.deepEqual(rows, node.channels.map((c) => [c.name, String(c.pass)]));
+  // A damaged file is left out the same way.
+  await page.unroute(/\/data\/09\//);
+  // Damaged: bytes that are not the binary form (and, had the page fallen back to it, a CSV
+  // with a field that is not a number).
+  await page.route(/\/data\/09\/Atmos_09_sim_05\.bin(\.gz)?$/, (route) => route.fulfill({ status: 200, body: "ALOFTTD1garbage" }));
+  await page.selectOption("#case", "01");
+  await settled(page);
+  await page.selectOption("#case", "09");
+  await page.waitForFunction(() => /^Case 09 incomplete/.test(document.querySelector("#status").textContent));
+  assert.match(await page.textContent("#notices"), /Atmos_09_sim_05\.csv could not be read and is left out: .*(header|bytes)/);
+  assert.deepEqual(errors.filter((e) => !/404/.test(e)), []);
+  await page.close();
+});
+
+test("on a phone the page fits its width, one figure per row, legends inside each figure, a sticky table column", async () => {
+  const { page, errors } = await open({ viewport: { width: 390, height: 844 }, deviceScaleFactor: 2, isMobile: true, hasTouch: true });
+  mkdirSync(path.join(root, "artifacts"), { recursive: true });
+  for (const id of ["09", "11"]) {
+    await page.goto(`${base}#case=${id}`);
+    assert.equal((await settled(page)).status, "ready");
+    const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
+    assert.ok(overflow <= 0, `case ${id}: the page overflows sideways by ${overflow} px`);
+    const boxes = await page.$$eval("figure[data-kind] canvas", (cs) => cs.filter((c) => c.offsetParent).map((c) => c.getBoundingClientRect()).map((r) => [r.left, r.right, r.top]));
+    for (const [left, right] of boxes) assert.ok(left >= 0 && right <= 390, `a figure spans ${left}..${right}`);
+    const tops = boxes.map((b) => b[2]);
+    assert.ok(tops.every((t, i) => i === 0 || t > tops[i - 1]), "one figure per row");
+    for (const c of await canvasStats(page)) assert.ok(c.ink > 0.02 && c.red > 300, `case ${id}, ${c.name} on the phone`);
+    const sticky = await page.$eval("#summary-table tbody th", (th) => getComputedStyle(th).position);
+    assert.equal(sticky, "sticky");
+    await page.screenshot({ path: path.join(root, `artifacts/page-phone-case-${id}.png`), fullPage: true });
+  }
+  assert.deepEqual(errors, []);
+  await page.close();
+  const desktop = await open({ viewport: { width: 1400, height: 1000 } });
+  await desktop.page.goto(`${base}#case=09`);
+  await settled(desktop.page);
+  await desktop.page.screenshot({ path: path.join(root, "artifacts/page-desktop-case-09.png") });
+  await desktop.page.close();
+});
+
+test("the editor flies a vehicle given by numbers, and a DAVE-ML file the user uploads", async () => {
+  const { page, errors } = await open({ acceptDownloads: true, viewport: { width: 1400, height: 1000 } });
+  await page.goto(`${base}#case=09`);
+  await settled(page);
+  const csvOfPage = async () => {
+    const [d] = await Promise.all([page.waitForEvent("download"), page.click("#download-csv")]);
+    return readFileSync(await d.path(), "utf8");
+  };
+  // The sphere written out as mass and coefficients, with twice the drag.
+  await page.click("#edit-open");
+  await page.selectOption("#vehicle-mode", "simple");
+  assert.equal(await page.inputValue('[data-path="vehicle.mass"]'), "1 slug");
+  await page.fill('[data-path="vehicle.aero.coefficients.CD"]', "0.2");
+  await page.click("#editor-run");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 09, edited:"));
+  await settled(page);
+  const edited = JSON.parse(Buffer.from(new URLSearchParams((await page.evaluate(() => location.hash)).slice(1)).get("scenario"), "base64url").toString("utf8"));
+  assert.equal(edited.vehicle.aero.coefficients.CD, 0.2);
+  const sim = new Simulation(edited);
+  sim.run();
+  assert.equal(await csvOfPage(), sim.toCsv(), "the page flies the written-out vehicle as Node does");
+  sim.free();
+  // NASA's cannonball aerodynamics with CD = 0.3, uploaded in place of NASA's file.
+  await page.click("#edit-open");
+  await page.selectOption("#vehicle-mode", "models");
+  const models = caseModels(dataDir(), "09");
+  const aeroRef = Object.keys(models).find((r) => r.endsWith("cannonball_aero.dml"));
+  const changed = models[aeroRef].replace('varID="CD" units="nd" initialValue="0.1"', 'varID="CD" units="nd" initialValue="0.3"');
+  assert.notEqual(changed, models[aeroRef]);
+  await page.setInputFiles(`#model-list input[aria-label="replace ${aeroRef}"]`, { name: "my_aero.dml", mimeType: "application/xml", buffer: Buffer.from(changed) });
+  await page.waitForFunction(() => document.querySelector("#scenario-json").value.includes("upload:my_aero.dml"));
+  await page.click("#editor-run");
+  await page.waitForFunction(() => document.querySelector("#scenario-json") && document.querySelector("#status").textContent.startsWith("Edited"));
+  await settled(page);
+  const uploaded = JSON.parse(Buffer.from(new URLSearchParams((await page.evaluate(() => location.hash)).slice(1)).get("scenario"), "base64url").toString("utf8"));
+  const files = { ...models, "upload:my_aero.dml": changed };
+  const node = new Simulation(uploaded, files);
+  node.run();
+  const pageCsv = await csvOfPage();
+  assert.equal(pageCsv, node.toCsv(), "the page flies the uploaded model as Node does");
+  node.free();
+  const reference = Simulation.fromCase("09", models);
+  reference.run();
+  assert.notEqual(pageCsv, reference.toCsv(), "the upload changed the flight");
+  reference.free();
+  assert.deepEqual(errors, []);
   await page.close();
 });

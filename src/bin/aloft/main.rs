@@ -364,7 +364,12 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
         for (file, text) in files.iter().filter(|(f, _)| vetted.used.contains(f)) {
             let compact = check::compact_csv(file, text, &spec.channels, grid)?;
             let path = case_dir.join(file);
-            total += compact.len();
+            // The same data in the exact binary form the page downloads (see check::binary).
+            let tool = check::tool_from_file_name(id, file).unwrap_or_default();
+            let binary = check::ToolData::parse(&tool, file, &compact)?.to_binary();
+            let bin_path = path.with_extension("bin");
+            total += binary.len();
+            std::fs::write(&bin_path, binary).map_err(|e| format!("{}: {e}", bin_path.display()))?;
             std::fs::write(&path, compact).map_err(|e| format!("{}: {e}", path.display()))?;
             names.push(serde_json::Value::String(file.clone()));
         }
