@@ -122,10 +122,8 @@ impl ToolData {
             return Err(err("the file has a header but no data".into()));
         }
         for (i, name) in header.columns.iter().enumerate() {
-            if name == "time" || name.is_empty() || header.columns[..i].contains(name) {
-                return Err(err(format!(
-                    "header: column '{name}' is 'time', empty or repeated"
-                )));
+            if name.is_empty() || header.columns[..i].contains(name) {
+                return Err(err(format!("header: column '{name}' is empty or repeated")));
             }
         }
         let body = &bytes[12 + h..];
@@ -197,6 +195,10 @@ mod tests {
                    0.10000000149011612,29999.84,90.00000000000001\n0.2,29999.35,8.9999999E1\n";
         let d = ToolData::parse("05", "Atmos_01_sim_05.csv", csv).unwrap();
         assert_eq!(ToolData::from_binary("05", "x.bin", &d.to_binary()).unwrap(), d);
+        // Whatever the CSV reader keeps, the binary form keeps (found by fuzzing: a second
+        // "time" column is data).
+        let d = ToolData::parse("05", "a.csv", "time,time,x\n0,1,2\n0.1,3,4\n").unwrap();
+        assert_eq!(ToolData::from_binary("05", "x.bin", &d.to_binary()).unwrap(), d);
     }
 
     #[test]
@@ -225,7 +227,12 @@ mod tests {
         );
         let back = ToolData::new("01", vec![1.0, 0.0], vec![("x".into(), vec![1.0, 2.0])]).to_binary();
         assert!(e(&back).contains("time goes backwards"));
-        let time = ToolData::new("01", vec![0.0], vec![("time".into(), vec![1.0])]).to_binary();
-        assert!(e(&time).contains("repeated"));
+        let twice = ToolData::new(
+            "01",
+            vec![0.0],
+            vec![("x".into(), vec![1.0]), ("x".into(), vec![2.0])],
+        )
+        .to_binary();
+        assert!(e(&twice).contains("repeated"));
     }
 }

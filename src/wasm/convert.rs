@@ -229,6 +229,7 @@ pub fn files(v: &JsValue, id: &str) -> Result<Vec<(String, String)>, JsError> {
     Ok(out)
 }
 
+#[cfg(feature = "web")]
 /// A NASA tool file as the page has it: the CSV text, or the compact binary form
 /// ([`crate::check::ToolData::to_binary`]).
 pub enum ToolFile {
@@ -240,6 +241,7 @@ pub enum ToolFile {
 
 /// Case `id`'s NASA files as [`files`] takes them, where each value may also be a `Uint8Array`
 /// of the compact binary form.
+#[cfg(feature = "web")]
 pub fn tool_files(v: &JsValue, id: &str) -> Result<Vec<(String, ToolFile)>, JsError> {
     if v.is_null() || v.is_undefined() {
         return Ok(Vec::new());

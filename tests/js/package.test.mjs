@@ -66,6 +66,14 @@ sim.free();
       Math.abs(out.h - median) <= envelope,
       `final altitude ${out.h} ft: ${Math.abs(out.h - median)} ft from the NASA median ${median}, envelope ${envelope}`,
     );
+    // The package's own README, for package users, and its complete example runs as written.
+    const readme = readFileSync(path.join(app, "node_modules/aloft/README.md"), "utf8");
+    assert.equal(readme, readFileSync(path.join(root, "npm/README.md"), "utf8"));
+    assert.doesNotMatch(readme, /scripts\/|cargo /, "the package README does not send users to the repository's tools");
+    const example = /## A complete example[\s\S]*?```js\n([\s\S]*?)```/.exec(readme)[1];
+    writeFileSync(path.join(app, "example.mjs"), example);
+    const printed = execFileSync("node", ["example.mjs"], { cwd: app, encoding: "utf8" });
+    assert.match(printed, /^t = 10 s, altitude \d+\.\d m, pitch -?\d+\.\d\d deg\n301 samples, final altitude \d+\.\d ft\n$/);
     // And the package's typings ship with it.
     const dts = readFileSync(path.join(app, "node_modules/aloft/aloft.d.ts"), "utf8");
     assert.match(dts, /export interface Scenario/);
