@@ -367,13 +367,13 @@ fn run_names_the_bad_field_and_the_file() {
     let file = dir.join("s.json");
     let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("check_cases/09.json"))
         .unwrap()
-        .replace("\"duration\": \"30 s\"", "\"duration\": \"30 sec\"");
+        .replace("\"duration\": \"30 s\"", "\"duration\": \"30 fortnights\"");
     std::fs::write(&file, text).unwrap();
     let o = aloft(&["run", file.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let e = stderr(&o);
     assert!(
-        e.contains("s.json: scenario: duration: unknown unit 'sec' for a time"),
+        e.contains("s.json: scenario: duration: unknown unit 'fortnights' for a time"),
         "{e}"
     );
 }

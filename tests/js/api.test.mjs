@@ -117,7 +117,7 @@ test("bad input throws an Error naming what is wrong", () => {
   };
   assert.throws(bad((s) => delete s.initial.altitude), { message: "scenario: initial.altitude: required field is missing" });
   assert.throws(bad((s) => (s.initial.altitude = NaN)), { message: "scenario: initial.altitude: number is not finite (NaN)" });
-  assert.throws(bad((s) => (s.vehicle.mass = "1 slugs")), /vehicle\.mass: unknown unit 'slugs' for a mass/);
+  assert.throws(bad((s) => (s.vehicle.mass = "1 stone")), /vehicle\.mass: unknown unit 'stone' for a mass/);
   assert.throws(bad((s) => (s.initial.velocity_ned[2] = Infinity)), /initial\.velocity_ned\[2\]: number is not finite/);
   assert.throws(() => new Simulation(42), /expected an object/);
   assert.throws(() => Simulation.fromCase("99"), { message: /^unknown check-case '99' \(defined: 01, 02/ });
