@@ -131,7 +131,10 @@ fn values_beyond_what_a_double_or_a_wrap_can_hold_are_refused() {
     );
     // An angle so large that no digit below a turn is left: wrapping it would be arbitrary.
     let e = error_of(|v| v["initial"]["longitude"] = "1e20 deg".into());
-    assert_eq!(e, "scenario: initial.longitude: 1e20 deg is outside [-360, 360] deg");
+    assert_eq!(
+        e,
+        "scenario: initial.longitude: 1e20 deg is outside [-360, 360] deg"
+    );
     let e = error_of(|v| v["initial"]["attitude"]["yaw"] = 1e20.into());
     assert!(e.starts_with("scenario: initial.attitude.yaw: 5.7"), "{e}");
     assert!(
