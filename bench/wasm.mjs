@@ -41,6 +41,7 @@ function scenarioOf(w) {
   const s = caseScenario(w.case);
   delete s.verification;
   if (w.integrator) s.integrator = w.integrator;
+  if (w.record) s.record = w.record;
   return s;
 }
 
@@ -60,7 +61,10 @@ for (const w of workloads) {
   rows.push({
     workload: w.name, engine: "aloft-wasm", runs, min_s: Math.min(...times), median_s: median(times),
     steps_per_s: null, steps: null, rhs_evals: null, max_alt_err_ft: null,
-    times_s: Array.from(sim.channel("time")), alt_ft: Array.from(sim.channel("altitudeMsl_ft")),
+    // A workload that records no altitude (the state-only one) reports its speed only.
+    ...(sim.channelNames().includes("altitudeMsl_ft")
+      ? { times_s: Array.from(sim.channel("time")), alt_ft: Array.from(sim.channel("altitudeMsl_ft")) }
+      : {}),
   });
   sim.free();
 }

@@ -210,6 +210,36 @@ pub const CHANNELS: &[ChannelDef] = &[
 /// Number of leading channels that are NASA's CSV columns (in NASA's order).
 pub const NASA_COLUMNS: usize = 37;
 
+impl ChannelDef {
+    /// What the channel needs computed beyond the state ([`crate::vehicle::signals::need`]
+    /// bits), in three tiers, so that a channel is computed exactly as it is when everything is:
+    /// nothing for the inertial state; the Earth's rotation for the Earth-fixed position;
+    /// [`need::LOADS`](crate::vehicle::signals::need::LOADS) (the vehicle evaluated, with what
+    /// it needs) for gravity, the airspeed and the loads; everything for the rest.
+    #[must_use]
+    pub fn needs(&self) -> u8 {
+        use crate::vehicle::signals::need;
+        let n = self.name;
+        if n == "time"
+            || ["eiPosition_", "eiVelocity_", "bodyAngularRateWrtEi_"]
+                .iter()
+                .any(|p| n.starts_with(p))
+        {
+            0
+        } else if n.starts_with("gePosition_") {
+            need::EARTH_FIXED
+        } else if n == "trueAirspeed_nmi_h"
+            || n == "localGravity_ft_s2"
+            || n.starts_with("aero_body")
+            || n.starts_with("thrust_body")
+        {
+            need::LOADS
+        } else {
+            need::ALL
+        }
+    }
+}
+
 /// Index of a channel by name.
 #[must_use]
 pub fn channel_index(name: &str) -> Option<usize> {

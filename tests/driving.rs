@@ -396,3 +396,58 @@ fn time_is_kept_as_the_decimal_times_of_the_grid() {
         }
     }
 }
+
+#[test]
+fn recording_some_channels_records_them_exactly_as_recording_all() {
+    // A recorder of state-only channels computes no geodetic position, air data or Euler
+    // angles for its samples; what it records is bit for bit what a full recorder records,
+    // and the flight is the same.
+    let models = support::models();
+    for integrator in [
+        json!({ "method": "rk4", "step": "0.01 s" }),
+        json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 }),
+    ] {
+        let mut full: Value = serde_json::from_str(aloft::cases::json("09").unwrap()).unwrap();
+        full["integrator"] = integrator;
+        full.as_object_mut().unwrap().remove("verification");
+        let run = |v: &Value| {
+            let mut s = Simulation::new(Scenario::from_value(v, &models).unwrap()).unwrap();
+            s.run().unwrap();
+            s
+        };
+        let all = run(&full);
+        let picks: [&[&str]; 3] = [
+            &[
+                "eiPosition_ft_X",
+                "eiPosition_ft_Y",
+                "eiPosition_ft_Z",
+                "eiVelocity_ft_s_Z",
+                "bodyAngularRateWrtEi_deg_s_Yaw",
+            ],
+            &[
+                "gePosition_ft_Z",
+                "localGravity_ft_s2",
+                "trueAirspeed_nmi_h",
+                "aero_bodyForce_lbf_X",
+            ],
+            &["altitudeMsl_ft", "eulerAngle_deg_Pitch", "mach"],
+        ];
+        for pick in picks {
+            let mut v = full.clone();
+            v["record"] = json!({ "channels": pick });
+            let some = run(&v);
+            assert_eq!(some.recorder().time(), all.recorder().time());
+            for name in pick {
+                let (a, b) = (
+                    all.recorder().channel(name).unwrap(),
+                    some.recorder().channel(name).unwrap(),
+                );
+                assert!(
+                    a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits()),
+                    "{name} with {pick:?}"
+                );
+            }
+            assert_eq!(some.state_vector(), all.state_vector());
+        }
+    }
+}

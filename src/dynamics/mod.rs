@@ -543,14 +543,42 @@ impl Model {
     /// there too, so its signals can be read afterwards).
     #[must_use]
     pub fn outputs(&mut self, t: f64, x: &[f64]) -> Outputs {
-        let e = self.evaluate(t, x, None, crate::vehicle::signals::need::ALL);
+        self.outputs_with(t, x, crate::vehicle::signals::need::ALL)
+    }
+
+    /// The outputs a recorder of channels needing `needs` reads ([`crate::channels::ChannelDef::needs`]):
+    /// with [`need::ALL`](crate::vehicle::signals::need::ALL) everything, as [`Model::outputs`];
+    /// with less, the state, the Earth-fixed position, gravity, airspeed and the loads (the
+    /// vehicle always gets what it needs), the rest `NaN`. What is computed is computed as
+    /// with everything, bit for bit.
+    pub fn outputs_with(&mut self, t: f64, x: &[f64], needs: u8) -> Outputs {
+        use crate::vehicle::signals::need;
+        if needs & !need::EARTH_FIXED == 0 {
+            return self.state_outputs(t, x, needs & need::EARTH_FIXED != 0);
+        }
+        let all = needs & need::ALL == need::ALL;
+        let e = self.evaluate(t, x, None, if all { need::ALL } else { self.vehicle.needs() });
         let shape = &self.planet.shape;
-        let g = e.fc.position;
-        let c_ned_from_eci = Ellipsoid::c_ecef_from_ned(g.lat, g.lon).transpose() * e.c_ecef_from_eci;
-        let v_ned = c_ned_from_eci * e.v_rel_eci;
-        let c_b_from_ned = (c_ned_from_eci * DMat3::from_quat(e.q)).transpose();
-        let (yaw, pitch, roll) = euler_321(&c_b_from_ned);
+        let g = if all {
+            e.fc.position
+        } else {
+            Geodetic {
+                lat: f64::NAN,
+                lon: f64::NAN,
+                alt: f64::NAN,
+            }
+        };
+        let (v_ned, yaw, pitch, roll) = if all {
+            let c_ned_from_eci = Ellipsoid::c_ecef_from_ned(g.lat, g.lon).transpose() * e.c_ecef_from_eci;
+            let v_ned = c_ned_from_eci * e.v_rel_eci;
+            let c_b_from_ned = (c_ned_from_eci * DMat3::from_quat(e.q)).transpose();
+            let (yaw, pitch, roll) = euler_321(&c_b_from_ned);
+            (v_ned, yaw, pitch, roll)
+        } else {
+            (DVec3::NAN, f64::NAN, f64::NAN, f64::NAN)
+        };
         let w_b_e = e.fc.w_b_air;
+        let nan_unless = |v: f64| if all { v } else { f64::NAN };
         Outputs {
             time: t,
             p_eci: e.rb.p_eci,
@@ -563,17 +591,65 @@ impl Model {
             w_b_i: e.rb.w_b_i,
             w_b_e,
             gravity: e.fc.gravity,
-            air: e.fc.air,
+            air: if all { e.fc.air } else { AirState::NAN },
             airspeed: e.fc.airspeed,
-            eas: e.fc.eas,
-            alpha: e.fc.alpha,
-            beta: e.fc.beta,
-            mach: e.fc.mach,
-            qbar: e.fc.qbar,
+            eas: nan_unless(e.fc.eas),
+            alpha: nan_unless(e.fc.alpha),
+            beta: nan_unless(e.fc.beta),
+            mach: nan_unless(e.fc.mach),
+            qbar: nan_unless(e.fc.qbar),
             aero: e.loads.aero,
             thrust: e.loads.thrust,
             specific_energy: 0.5 * e.v_rel_eci.length_squared() + self.planet.gravity.potential(e.rb.p_eci)
                 - 0.5 * shape.omega_vec().cross(e.rb.p_eci).length_squared(),
+        }
+    }
+}
+
+impl Model {
+    /// The outputs of the state alone (no vehicle evaluation, no flight condition, no
+    /// gravity, no rate relative to the Earth; the Earth-fixed position if asked): what [`Model::evaluate`] computes first,
+    /// by the same expressions, the rest `NaN`.
+    fn state_outputs(&mut self, t: f64, x: &[f64], earth_fixed: bool) -> Outputs {
+        let rb = RigidBody::from_slice(x);
+        let q = rb.q_eci_from_b.normalize();
+        let p_ecef = if earth_fixed {
+            self.rotation(t) * rb.p_eci
+        } else {
+            DVec3::NAN
+        };
+
+        let nan = Geodetic {
+            lat: f64::NAN,
+            lon: f64::NAN,
+            alt: f64::NAN,
+        };
+        let no_loads = crate::vehicle::Loads {
+            force: DVec3::NAN,
+            moment: DVec3::NAN,
+        };
+        Outputs {
+            time: t,
+            p_eci: rb.p_eci,
+            v_eci: rb.v_eci,
+            q_eci_from_b: q,
+            p_ecef,
+            position: nan,
+            v_ned: DVec3::NAN,
+            euler: DVec3::NAN,
+            w_b_i: rb.w_b_i,
+            w_b_e: DVec3::NAN,
+            gravity: f64::NAN,
+            air: AirState::NAN,
+            airspeed: f64::NAN,
+            eas: f64::NAN,
+            alpha: f64::NAN,
+            beta: f64::NAN,
+            mach: f64::NAN,
+            qbar: f64::NAN,
+            aero: no_loads,
+            thrust: no_loads,
+            specific_energy: f64::NAN,
         }
     }
 }

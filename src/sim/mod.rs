@@ -402,7 +402,7 @@ impl Simulation {
         if self.output_grid.at(self.next_output) < self.t {
             self.next_output += 1;
         }
-        let o = self.model.outputs(self.t, &self.x);
+        let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
         self.recorder
             .push(&o, &self.model.vehicle)
             .map_err(|_| out_of_memory(self.t))
@@ -673,7 +673,7 @@ impl Simulation {
             self.next_output += 1;
             return Ok(());
         }
-        let o = self.model.outputs(self.t, &self.x);
+        let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
         self.record(&o)
     }
 
@@ -926,7 +926,7 @@ impl Simulation {
         self.x.copy_from_slice(&x);
         self.t = t;
         if self.recorder.is_on() {
-            let o = self.model.outputs(t, &x);
+            let o = self.model.outputs_with(t, &x, self.recorder.needs());
             // The final sample is recorded at the stop's time, whatever the output grid.
             let next = self.next_output;
             self.record(&o)?;
@@ -1059,7 +1059,8 @@ impl Simulation {
             }
             dp.interpolate(t_out, scratch);
             self.model.project(scratch);
-            let o = self.model.outputs(t_out, scratch);
+            let needs = self.recorder.needs();
+            let o = self.model.outputs_with(t_out, scratch, needs);
             if let Err(e) = self.record(&o) {
                 let Stepper::Dopri { scratch, .. } = &self.stepper else {
                     unreachable!("checked above");

@@ -24,6 +24,8 @@ enum Source {
 /// Recorded time histories.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Recorder {
+    /// What the recorded channels need computed (see [`crate::channels::ChannelDef::needs`]).
+    needs: u8,
     names: Vec<String>,
     units: Vec<String>,
     sources: Vec<Source>,
@@ -67,7 +69,21 @@ impl Recorder {
             r.sources.push(Source::Vehicle(k));
         }
         r.columns = vec![Vec::new(); r.names.len()];
+        // A vehicle's signals are whatever its evaluation produced: everything, to be safe.
+        r.needs = r.sources.iter().fold(0, |n, s| {
+            n | match *s {
+                Source::Base(i) => CHANNELS[i].needs(),
+                Source::Vehicle(_) => crate::vehicle::signals::need::ALL,
+            }
+        });
         r
+    }
+
+    /// What the recorded channels need computed: the mask to give
+    /// [`crate::dynamics::Model::outputs_with`] for a sample.
+    #[must_use]
+    pub fn needs(&self) -> u8 {
+        self.needs
     }
 
     /// Whether this recorder records anything.
@@ -82,8 +98,12 @@ impl Recorder {
     /// # Errors
     /// [`Full`] when memory for the sample cannot be had; nothing is recorded then.
     pub fn push(&mut self, o: &Outputs, vehicle: &Vehicle) -> Result<(), Full> {
-        for col in &mut self.columns {
-            col.try_reserve(1).map_err(|_| Full)?;
+        // Every column has the same length; `reserve` gives them the same capacity, so one
+        // check usually says that all have room.
+        if self.columns.iter().any(|c| c.len() == c.capacity()) {
+            for col in &mut self.columns {
+                col.try_reserve(1).map_err(|_| Full)?;
+            }
         }
         for (col, src) in self.columns.iter_mut().zip(&self.sources) {
             col.push(match *src {

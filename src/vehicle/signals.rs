@@ -234,6 +234,11 @@ pub mod need {
     pub const HEIGHT: u8 = 32;
     /// Everything (outputs, the trim).
     pub const ALL: u8 = 63;
+    /// For outputs only (never a vehicle's need): the vehicle evaluated for its loads, with
+    /// what it needs and no more.
+    pub const LOADS: u8 = 64;
+    /// For outputs only: the Earth-fixed position (the Earth's rotation angle at the time).
+    pub const EARTH_FIXED: u8 = 128;
 }
 
 impl Signal {

@@ -18,6 +18,8 @@ pub struct Workload {
     pub name: String,
     pub case: String,
     pub integrator: Option<Value>,
+    /// The scenario's `record` in place of the case's (every channel).
+    pub record: Option<Value>,
     pub nasa: bool,
 }
 
@@ -35,6 +37,7 @@ pub fn workloads(root: &Path) -> Result<Vec<Workload>, String> {
                 name: w["name"].as_str().ok_or("a workload without a name")?.to_string(),
                 case: w["case"].as_str().ok_or("a workload without a case")?.to_string(),
                 integrator: w.get("integrator").cloned(),
+                record: w.get("record").cloned(),
                 nasa: w["nasa"].as_bool().unwrap_or(false),
             })
         })
@@ -47,6 +50,9 @@ pub fn scenario(w: &Workload, files: &dyn Files) -> Result<Scenario, String> {
         .map_err(|e| e.to_string())?;
     if let Some(i) = &w.integrator {
         v["integrator"] = i.clone();
+    }
+    if let Some(r) = &w.record {
+        v["record"] = r.clone();
     }
     if let Some(o) = v.as_object_mut() {
         o.remove("verification");
@@ -89,6 +95,37 @@ pub fn nasa_alt_error(nesc: &Path, id: &str, times: &[f64], alt_ft: &[f64]) -> R
         }
     }
     Ok(Some(worst))
+}
+
+/// The recorded altitude, ft; for a run that records the inertial position but not the
+/// altitude (the SciPy-like workload, which records what SciPy returns), computed from the
+/// recorded position after the run, as the SciPy script computes its altitude after
+/// `solve_ivp`.
+pub fn altitude_ft(sim: &Simulation) -> Result<Vec<f64>, String> {
+    let rec = sim.recorder();
+    if let Some(alt) = rec.channel("altitudeMsl_ft") {
+        return Ok(alt.to_vec());
+    }
+    let c = |n: &str| {
+        rec.channel(n)
+            .ok_or(format!("the workload records neither altitudeMsl_ft nor {n}"))
+    };
+    let (x, y, z) = (
+        c("eiPosition_ft_X")?,
+        c("eiPosition_ft_Y")?,
+        c("eiPosition_ft_Z")?,
+    );
+    let shape = &sim.scenario().planet.shape;
+    let ft = aloft::units::FT;
+    Ok((0..rec.len())
+        .map(|i| {
+            let p_eci = aloft::math::DVec3::new(x[i], y[i], z[i]) * ft;
+            shape
+                .to_geodetic(shape.c_ecef_from_eci(rec.time()[i]) * p_eci)
+                .alt
+                / ft
+        })
+        .collect())
 }
 
 /// Time `runs` runs of `scenario` to its duration (a fresh simulation each time, its
@@ -160,9 +197,8 @@ pub fn run_all(root: &Path, o: &Options) -> Result<Vec<Row>, String> {
         let s = scenario(w, &files)?;
         let (mut row, sim) = run_native(&w.name, &s, o.runs)?;
         if w.nasa {
-            let rec = sim.recorder();
-            let alt = rec.channel("altitudeMsl_ft").expect("a base channel");
-            row.max_alt_err_ft = nasa_alt_error(&o.nesc, &w.case, rec.time(), alt)?;
+            let alt = altitude_ft(&sim)?;
+            row.max_alt_err_ft = nasa_alt_error(&o.nesc, &w.case, sim.recorder().time(), &alt)?;
         }
         rows.push(row);
     }
@@ -584,11 +620,12 @@ pub fn to_text(rows: &[Row]) -> String {
         "x",
     );
     target(
-        "native / SciPy RK45, case 01 adaptive (>= 200x)",
-        speed("sphere_dopri5", "aloft-native", "scipy"),
+        "native / SciPy RK45, case 01 adaptive, the same outputs (>= 200x)",
+        speed("sphere_dopri5_states", "aloft-native", "scipy"),
         |v| v >= 200.0,
         "x",
     );
+    let every_channel = speed("sphere_dopri5", "aloft-native", "scipy");
     for w in ["sphere_rk4_120hz", "cannonball_rk4_120hz", "f16_case11_rk4_100hz"] {
         target(
             &format!("wasm / native speed, {w} (>= 0.6)"),
@@ -632,5 +669,11 @@ pub fn to_text(rows: &[Row]) -> String {
         |v| v <= 1.5,
         "",
     );
+    if let Some(v) = every_channel {
+        let _ = writeln!(
+            s,
+            "  (for comparison: native / SciPy with aloft recording every channel, SciPy the state: {v:.2}x)"
+        );
+    }
     s
 }
