@@ -534,3 +534,24 @@ test("the editor flies a vehicle given by numbers, and a DAVE-ML file the user u
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test("while NASA's data downloads the status says so", async () => {
+  const { page, errors } = await open();
+  await page.goto(`${base}#case=01`);
+  await settled(page);
+  let release;
+  const held = new Promise((r) => (release = r));
+  await page.route(/\/data\/06\/Atmos_06_sim_02\./, async (route) => {
+    await held;
+    await route.continue();
+  });
+  await page.selectOption("#case", "06");
+  await page.waitForFunction(() => /^Downloading NASA's data for case 06 \(\d\/\d files\)/.test(document.querySelector("#status").textContent));
+  assert.equal(await page.evaluate(() => document.body.dataset.status), "loading");
+  release();
+  const { status, text } = await settled(page);
+  assert.equal(status, "ready");
+  assert.match(text, /^Case 06 (passes|FAILS)/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
