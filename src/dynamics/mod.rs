@@ -171,7 +171,7 @@ pub struct Model {
     /// The environment.
     pub planet: Planet,
     /// The vehicle.
-    pub vehicle: Vehicle,
+    pub vehicle: Box<Vehicle>,
     /// Sea-level density of the atmosphere, for the equivalent airspeed, kg/m³.
     rho0: f64,
     /// Scratch for the vehicle-state derivatives when only outputs are wanted.
@@ -206,7 +206,7 @@ impl Model {
         let scratch = vec![0.0; vehicle.state_count()];
         Self {
             planet,
-            vehicle,
+            vehicle: Box::new(vehicle),
             rho0,
             scratch,
             rhs_evals: 0,

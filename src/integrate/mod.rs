@@ -49,6 +49,15 @@ pub struct Rk4 {
 }
 
 impl Rk4 {
+    /// Move the scratch to fresh allocations, handing the old ones to `old` (see
+    /// [`crate::sim::Batch`]: a batch puts the buffers its steps touch next to each other).
+    pub fn rehome(&mut self, old: &mut Vec<Vec<f64>>) {
+        for v in self.k.iter_mut().chain(std::iter::once(&mut self.tmp)) {
+            let fresh = v.clone();
+            old.push(std::mem::replace(v, fresh));
+        }
+    }
+
     /// Scratch for a system of `n` states.
     #[must_use]
     pub fn new(n: usize) -> Self {

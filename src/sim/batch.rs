@@ -42,10 +42,13 @@ impl Batch {
         scenario.record = RecordSpec::Off;
         let first = Simulation::new(scenario)?;
         let inputs = first.inputs().len();
-        Ok(Self {
-            sims: vec![first; n],
-            inputs,
-        })
+        let mut sims = vec![first; n];
+        // Each clone's hot buffers sit among its cold ones (12 KB a sphere): move them, all
+        // simulations in one pass while the old ones are still held, so that they are
+        // allocated next to each other.
+        let old: Vec<Vec<Vec<f64>>> = sims.iter_mut().map(Simulation::rehome_hot).collect();
+        drop(old);
+        Ok(Self { sims, inputs })
     }
 
     /// Number of simulations.

@@ -155,7 +155,9 @@ pub struct Disturbance {
 /// A running simulation.
 #[derive(Clone, Debug)]
 pub struct Simulation {
-    scenario: Scenario,
+    /// Boxed: read rarely, and 2.4 KB that would sit between the fields a step reads (a batch
+    /// of 1000 simulations keeps more of what it steps in cache without it).
+    scenario: Box<Scenario>,
     model: Model,
     x: Vec<f64>,
     t: f64,
@@ -239,7 +241,7 @@ impl Simulation {
             stopped: None,
             observed: Vec::new(),
             fingerprint: std::sync::OnceLock::new(),
-            scenario,
+            scenario: Box::new(scenario),
         };
         let initial = sim.scenario.initial;
         sim.start_from(initial)?;
@@ -340,6 +342,32 @@ impl Simulation {
     #[must_use]
     pub fn initial_conditions(&self) -> &InitialConditions {
         &self.initial
+    }
+
+    /// Move the buffers a step touches (state, stepper scratch, stop-condition values) to
+    /// fresh allocations, returning the old ones to be dropped later. A [`Batch`] does this
+    /// for all its simulations in one pass after building them, so that what its steps touch
+    /// lies in a few contiguous pages instead of one page per simulation.
+    pub(crate) fn rehome_hot(&mut self) -> Vec<Vec<f64>> {
+        let mut old = Vec::new();
+        let fresh = |v: &mut Vec<f64>, old: &mut Vec<Vec<f64>>| {
+            let new = v.clone();
+            old.push(std::mem::replace(v, new));
+        };
+        fresh(&mut self.x, &mut old);
+        fresh(&mut self.probe_values, &mut old);
+        fresh(&mut self.probe_scratch, &mut old);
+        match &mut self.stepper {
+            Stepper::Rk4 { rk, out, .. } => {
+                rk.rehome(&mut old);
+                fresh(out, &mut old);
+            }
+            Stepper::Dopri { x_int, scratch, .. } => {
+                fresh(x_int, &mut old);
+                fresh(scratch, &mut old);
+            }
+        }
+        old
     }
 
     /// Current time, s.
