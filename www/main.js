@@ -203,7 +203,12 @@ function renderTools() {
     const box = document.createElement("input");
     box.type = "checkbox";
     box.value = t.id;
-    box.checked = !hidden.has(t.id);
+    box.checked = !hidden.has(t.id) && !t.excluded;
+    if (t.excluded) {
+      box.disabled = true;
+      label.title = `sim ${t.id} is left out of this case's comparison (the report says why), so no figure shows it`;
+      label.classList.add("excluded");
+    }
     box.addEventListener("change", () => {
       if (box.checked) hidden.delete(t.id);
       else hidden.add(t.id);

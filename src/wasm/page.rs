@@ -225,15 +225,25 @@ impl CaseView {
         to_js(&self.notices)
     }
 
-    /// The NASA tools compared, with the colour each has on every figure (`#rrggbb`).
-    #[wasm_bindgen(unchecked_return_type = "{ id: string; colour: string }[]")]
+    /// The NASA tools given, with the colour each has on every figure (`#rrggbb`) and whether
+    /// the case leaves it out of every compared channel (CASES.md names such outliers; the
+    /// report says why).
+    #[wasm_bindgen(unchecked_return_type = "{ id: string; colour: string; excluded: boolean }[]")]
     pub fn tools(&self) -> Result<JsValue, JsError> {
         let list: Vec<serde_json::Value> = self
             .tools
             .iter()
             .map(|t| {
                 let (r, g, b) = plot::tool_colour(&t.tool);
-                serde_json::json!({ "id": t.tool, "colour": format!("#{r:02x}{g:02x}{b:02x}") })
+                let excluded = self
+                    .spec
+                    .as_ref()
+                    .is_some_and(|s| s.channels.iter().all(|c| s.is_excluded(&t.tool, c)));
+                serde_json::json!({
+                    "id": t.tool,
+                    "colour": format!("#{r:02x}{g:02x}{b:02x}"),
+                    "excluded": excluded,
+                })
             })
             .collect();
         to_js(&list)

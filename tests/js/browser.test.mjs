@@ -535,6 +535,23 @@ test("the editor flies a vehicle given by numbers, and a DAVE-ML file the user u
   await page.close();
 });
 
+test("a tool the case leaves out is shown as left out, not as a toggle that does nothing", async () => {
+  const { page, errors } = await open();
+  await page.goto(`${base}#case=11`);
+  await settled(page);
+  const tools = await page.$$eval("#tool-list input", (i) => i.map((x) => [x.value, x.disabled, x.checked]));
+  const report = verifyCase("11", caseFiles(dataDir(), "11"), caseModels(dataDir(), "11"));
+  const everywhere = report.excluded.filter((e) => e.channels.length === 0 || e.channels.length >= report.channels.length).map((e) => e.tool);
+  assert.ok(everywhere.includes("02"), "CASES.md leaves sim02 out of the F-16 cases");
+  for (const [id, disabled, checked] of tools) {
+    assert.equal(disabled, everywhere.includes(id), `sim ${id}`);
+    assert.equal(checked, !everywhere.includes(id), `sim ${id}`);
+  }
+  assert.match(await page.getAttribute("#tool-list label.excluded", "title"), /left out of this case's comparison/);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test("while NASA's data downloads the status says so", async () => {
   const { page, errors } = await open();
   await page.goto(`${base}#case=01`);
