@@ -19,6 +19,8 @@ pub struct CaseView {
     sim: Simulation,
     spec: Option<VerificationSpec>,
     tools: Vec<ToolData>,
+    /// Tools the case leaves out of every channel, whose files the page does not download.
+    left_out: Vec<String>,
     report: Option<CaseReport>,
     notices: Vec<String>,
     run_ms: f64,
@@ -126,6 +128,7 @@ impl CaseView {
         let models = model_files(&models, "CaseView: models")?;
         let case = check::case(&id, &models).map_err(js_error)?;
         let mut notices = Vec::new();
+        let mut left_out: Vec<String> = Vec::new();
         let (tools, data) = if vetted.is_undefined() || vetted.is_null() {
             // NASA's own files: checked against the case's pins, as verifyCase does.
             let mut texts = Vec::new();
@@ -148,10 +151,20 @@ impl CaseView {
             let given: Vec<String> = files.iter().map(|f| f.0.clone()).collect();
             let (tools, bad, read_notices) = readable(&case.spec, files);
             notices = read_notices;
+            // A tool the case leaves out of every channel is not downloaded at all (`aloft
+            // web-data` does not list it for the page): its absence is not a missing file.
+            let everywhere = |f: &String| {
+                check::tool_from_file_name(&id, f).filter(|t| excluded_everywhere(&case.spec, t))
+            };
+            for f in data.used.iter().filter(|f| !given.contains(f)) {
+                if let Some(t) = everywhere(f) {
+                    left_out.push(t);
+                }
+            }
             let absent: Vec<String> = data
                 .used
                 .iter()
-                .filter(|f| !given.contains(f) || bad.contains(f))
+                .filter(|f| (!given.contains(f) && everywhere(f).is_none()) || bad.contains(f))
                 .cloned()
                 .collect();
             for f in &absent {
@@ -169,12 +182,16 @@ impl CaseView {
         let run_ms = now_ms() - t0;
         let t1 = now_ms();
         let twin = check::dispersed_run(sim.scenario()).map_err(js_error)?;
-        let report = check::compare_case(&case.spec, &sim, &twin, &tools, data);
+        let mut report = check::compare_case(&case.spec, &sim, &twin, &tools, data);
+        // The report names the tools as `aloft verify` does, the ones left out included.
+        report.tools.extend(left_out.iter().cloned());
+        report.tools.sort();
         let verify_ms = now_ms() - t1;
         Ok(Self {
             sim,
             spec: Some(case.spec),
             tools,
+            left_out,
             report: Some(report),
             notices,
             run_ms,
@@ -202,6 +219,7 @@ impl CaseView {
             sim,
             spec: None,
             tools: Vec::new(),
+            left_out: Vec::new(),
             report: None,
             notices: Vec::new(),
             run_ms: now_ms() - t0,
@@ -230,17 +248,16 @@ impl CaseView {
     /// report says why).
     #[wasm_bindgen(unchecked_return_type = "{ id: string; colour: string; excluded: boolean }[]")]
     pub fn tools(&self) -> Result<JsValue, JsError> {
-        let list: Vec<serde_json::Value> = self
-            .tools
-            .iter()
-            .map(|t| {
-                let (r, g, b) = plot::tool_colour(&t.tool);
-                let excluded = self
-                    .spec
-                    .as_ref()
-                    .is_some_and(|s| s.channels.iter().all(|c| s.is_excluded(&t.tool, c)));
+        let mut ids: Vec<&str> = self.tools.iter().map(|t| t.tool.as_str()).collect();
+        ids.extend(self.left_out.iter().map(String::as_str));
+        ids.sort_unstable();
+        let list: Vec<serde_json::Value> = ids
+            .into_iter()
+            .map(|id| {
+                let (r, g, b) = plot::tool_colour(id);
+                let excluded = self.spec.as_ref().is_some_and(|s| excluded_everywhere(s, id));
                 serde_json::json!({
-                    "id": t.tool,
+                    "id": id,
                     "colour": format!("#{r:02x}{g:02x}{b:02x}"),
                     "excluded": excluded,
                 })
@@ -372,6 +389,11 @@ impl CaseView {
             ))
         })
     }
+}
+
+/// Whether case `spec` leaves tool `tool` out of every compared channel.
+fn excluded_everywhere(spec: &VerificationSpec, tool: &str) -> bool {
+    spec.channels.iter().all(|c| spec.is_excluded(tool, c))
 }
 
 /// A layout in CSS pixels.

@@ -535,10 +535,15 @@ test("the editor flies a vehicle given by numbers, and a DAVE-ML file the user u
   await page.close();
 });
 
-test("a tool the case leaves out is shown as left out, not as a toggle that does nothing", async () => {
+test("a tool the case leaves out is shown as left out, not downloaded, and not a toggle that does nothing", async () => {
   const { page, errors } = await open();
+  const fetched = [];
+  page.on("request", (r) => fetched.push(r.url()));
   await page.goto(`${base}#case=11`);
   await settled(page);
+  assert.ok(fetched.some((u) => /Atmos_11_sim_04\.bin/.test(u)), "the compared tools are downloaded");
+  assert.ok(!fetched.some((u) => /Atmos_11_sim_02\./.test(u)), "sim02, left out of every channel, is not downloaded");
+  assert.equal(await page.isVisible("#notices"), false, "a tool left out by the case is not a missing file");
   const tools = await page.$$eval("#tool-list input", (i) => i.map((x) => [x.value, x.disabled, x.checked]));
   const report = verifyCase("11", caseFiles(dataDir(), "11"), caseModels(dataDir(), "11"));
   const everywhere = report.excluded.filter((e) => e.channels.length === 0 || e.channels.length >= report.channels.length).map((e) => e.tool);

@@ -361,7 +361,16 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
         sim.run()?;
         let grid = sim.recorder().time();
         let mut names = Vec::new();
-        for (file, text) in files.iter().filter(|(f, _)| vetted.used.contains(f)) {
+        // A tool the case leaves out of every channel is not compared anywhere: the page need
+        // not download it (its file stays in the vetted report, as `aloft verify` has it).
+        let everywhere = |f: &str| {
+            check::tool_from_file_name(id, f)
+                .is_some_and(|t| spec.channels.iter().all(|c| spec.is_excluded(&t, c)))
+        };
+        for (file, text) in files
+            .iter()
+            .filter(|(f, _)| vetted.used.contains(f) && !everywhere(f))
+        {
             let compact = check::compact_csv(file, text, &spec.channels, grid)?;
             let path = case_dir.join(file);
             // The same data in the exact binary form the page downloads (see check::binary).
