@@ -276,7 +276,20 @@ function drawFigure(fig, extra = {}) {
 function drawAll() {
   if (!view) return;
   document.body.dataset.window = windowT ? JSON.stringify(windowT) : "";
-  for (const fig of figures()) drawFigure(fig);
+  for (const fig of figures()) {
+    // A figure of a channel the run does not record (an edited scenario's `record` may
+    // leave it out) says so instead of failing the page.
+    fig.querySelector(".fig-note")?.remove();
+    try {
+      drawFigure(fig);
+    } catch (e) {
+      layouts.delete(fig);
+      const note = Object.assign(document.createElement("p"), { className: "fig-note", textContent: e.message ?? String(e) });
+      fig.append(note);
+      const canvas = fig.querySelector("canvas");
+      canvas.getContext("2d").clearRect(0, 0, canvas.width, canvas.height);
+    }
+  }
   $("#zoom-reset").disabled = windowT === null;
 }
 

@@ -417,6 +417,24 @@ test("the scenario editor runs an edited case in the browser exactly as the CLI 
   await page.close();
 });
 
+test("an edited scenario that records only some channels shows the rest as not recorded", async () => {
+  const { page, errors } = await open();
+  const scenario = caseScenario("09");
+  delete scenario.verification;
+  scenario.record = { channels: ["altitudeMsl_ft", "latitude_deg", "longitude_deg"] };
+  const hash = `#case=09&scenario=${Buffer.from(JSON.stringify(scenario)).toString("base64url")}`;
+  await page.goto(`${base}${hash}`);
+  const { status } = await settled(page);
+  assert.equal(status, "ready");
+  const notes = await page.$$eval("figure[data-kind=values] .fig-note", (n) => n.map((x) => [x.parentElement.dataset.channel, x.textContent]));
+  assert.deepEqual(notes.map((n) => n[0]).sort(), ["eulerAngle_deg_Pitch", "eulerAngle_deg_Roll", "eulerAngle_deg_Yaw"]);
+  assert.match(notes[0][1], /not one aloft records in this run/);
+  const drawn = (await canvasStats(page)).filter((c) => /altitude|itude_deg|track/.test(c.name));
+  for (const c of drawn) assert.ok(c.red > 100, `${c.name} is drawn`);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test("an unmodified case run from the editor is verified against NASA's data", async () => {
   const { page, errors } = await open();
   await page.goto(`${base}#case=06`);
