@@ -307,6 +307,13 @@ function timeAt(fig, event, clamp = false) {
 
 function setWindow(t0, t1) {
   const end = view.duration;
+  // No narrower than a two-thousandth of the run (a few output steps): zooming further
+  // shows nothing new between the recorded samples.
+  const least = end / 2000;
+  if (t1 - t0 < least) {
+    const mid = 0.5 * (t0 + t1);
+    [t0, t1] = [mid - least / 2, mid + least / 2];
+  }
   const span = t1 - t0;
   if (!(span > 0) || span >= end) {
     windowT = null;
