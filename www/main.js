@@ -226,7 +226,10 @@ function verdictText(id, report, edited) {
   if (edited) return `Edited scenario, run on its own (no verification against NASA's data).`;
   if (!report || report.status === "no-data") return `Case ${id}: no NASA data, aloft only`;
   const passing = report.channels.filter((c) => c.pass).length;
-  const tools = `NASA sims ${report.tools.join(", ")}`;
+  const leftOut = new Set(view.tools().filter((t) => t.excluded).map((t) => t.id));
+  const compared = report.tools.filter((t) => !leftOut.has(t));
+  const tools = `NASA sims ${compared.join(", ")}` +
+    (leftOut.size ? ` (sim ${[...leftOut].join(", ")} left out, as CASES.md says)` : "");
   const total = report.channels.length + report.missing.length;
   if (report.status === "incomplete") {
     return `Case ${id} incomplete: ${passing}/${total} channels pass against the ${tools} that loaded ` +
