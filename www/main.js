@@ -511,6 +511,10 @@ async function show(id, edited = null) {
     const scenario = edited ?? aloft.caseScenario(id);
     $("#case-title").textContent = `Case ${id}${edited ? ", edited" : ""}: ${scenario.name ?? "unnamed"}`;
     $("#case-description").textContent = scenario.description ?? "";
+    // Tools the case leaves out, with the reason its case file gives (from CASES.md).
+    $("#exclusions").replaceChildren(...(report?.excluded ?? []).map((e) => Object.assign(document.createElement("li"), {
+      textContent: `sim ${e.tool} left out of ${e.channels.length ? e.channels.join(", ") : "every channel"}: ${e.reason}`,
+    })));
     $("#timing").textContent =
       `aloft flew ${fmtValue(view.duration)} s of this ${edited ? "scenario" : "case"} in ${view.runMs.toFixed(1)} ms in your browser` +
       (edited ? "." : ` (verification, with its second run, ${view.verifyMs.toFixed(1)} ms).`) +

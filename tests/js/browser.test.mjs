@@ -572,6 +572,7 @@ test("a tool the case leaves out is shown as left out, not downloaded, and not a
   }
   assert.match(await page.getAttribute("#tool-list label.excluded", "title"), /left out of this case's comparison/);
   assert.match(await page.textContent("#status"), /against NASA sims 04, 05 \(sim 02 left out, as CASES.md says\)$/);
+  assert.match(await page.textContent("#exclusions"), /sim 02 left out of every channel: .*CASES\.md/);
   assert.deepEqual(errors, []);
   await page.close();
 });
