@@ -46,7 +46,24 @@ impl Batch {
         // Each clone's hot buffers sit among its cold ones (12 KB a sphere): move them, all
         // simulations in one pass while the old ones are still held, so that they are
         // allocated next to each other.
-        let old: Vec<Vec<Vec<f64>>> = sims.iter_mut().map(Simulation::rehome_hot).collect();
+        let old: Vec<super::Rehomed> = sims.iter_mut().map(Simulation::rehome_hot).collect();
+        drop(old);
+        // The vehicles too (a step reads a few of each one's fields): moved, not copied, into
+        // boxes allocated one after the other, the old boxes held until all are made.
+        let stand_in = crate::vehicle::Vehicle::simple(
+            "",
+            crate::vehicle::MassProperties::new(1.0, DVec3::ONE, 0.0, 0.0, 0.0),
+            None,
+        );
+        let mut moved: Vec<crate::vehicle::Vehicle> = (0..n).map(|_| stand_in.clone()).collect();
+        for (s, v) in sims.iter_mut().zip(&mut moved) {
+            std::mem::swap(&mut *s.model.vehicle, v);
+        }
+        let old: Vec<Box<crate::vehicle::Vehicle>> = sims
+            .iter_mut()
+            .zip(moved)
+            .map(|(s, v)| std::mem::replace(&mut s.model.vehicle, Box::new(v)))
+            .collect();
         drop(old);
         Ok(Self { sims, inputs })
     }

@@ -171,6 +171,8 @@ pub struct Simulation {
     output_grid: Grid,
     /// Index of the next event of the scenario to apply.
     next_event: usize,
+    /// The scenario's number of events.
+    event_count: usize,
     /// A sample that could not be recorded for lack of memory, recorded first thing when
     /// the run goes on.
     pending_sample: bool,
@@ -230,6 +232,7 @@ impl Simulation {
             }),
             output_grid: Grid::new(scenario.output_step),
             next_event: 0,
+            event_count: scenario.events.len(),
             pending_sample: false,
             initial: scenario.initial,
             initial_x: Vec::new(),
@@ -348,7 +351,9 @@ impl Simulation {
     /// fresh allocations, returning the old ones to be dropped later. A [`Batch`] does this
     /// for all its simulations in one pass after building them, so that what its steps touch
     /// lies in a few contiguous pages instead of one page per simulation.
-    pub(crate) fn rehome_hot(&mut self) -> Vec<Vec<f64>> {
+    pub(crate) fn rehome_hot(&mut self) -> Rehomed {
+        let new_probes = self.probes.clone();
+        let probes = std::mem::replace(&mut self.probes, new_probes);
         let mut old = Vec::new();
         let fresh = |v: &mut Vec<f64>, old: &mut Vec<Vec<f64>>| {
             let new = v.clone();
@@ -367,7 +372,7 @@ impl Simulation {
                 fresh(scratch, &mut old);
             }
         }
-        old
+        Rehomed(old, probes)
     }
 
     /// Current time, s.
@@ -750,6 +755,10 @@ impl Simulation {
     /// Apply the events due at the current time (`due` says whether an event's time has
     /// come).
     fn apply_events(&mut self, due: impl Fn(f64) -> bool) -> Result<bool> {
+        // Checked without reading the (boxed, rarely read) scenario on every step.
+        if self.next_event >= self.event_count {
+            return Ok(false);
+        }
         let mut applied = false;
         while let Some(e) = self.scenario.events.get(self.next_event) {
             if !due(e.at) {
@@ -1227,6 +1236,10 @@ fn out_of_memory(t: f64) -> Error {
         "out of memory recording the sample at t = {t} s (free other simulations, or record less)"
     ))
 }
+
+/// The buffers [`Simulation::rehome_hot`] replaced, to be dropped once every simulation of a
+/// batch has its new ones.
+pub(crate) struct Rehomed(#[allow(dead_code)] Vec<Vec<f64>>, #[allow(dead_code)] Vec<Probe>);
 
 /// The times `k · h` of a fixed grid, as the decimal times they are: a step written `0.1 s` is
 /// the double nearest 1/10, and `6 × 0.1` in doubles is 0.6000000000000001, so the grid is kept
