@@ -385,6 +385,15 @@ fn time_is_kept_as_the_decimal_times_of_the_grid() {
         let decimal: f64 = format!("{}.{}", k / 10, k % 10).parse().unwrap();
         assert_eq!(s.time(), decimal, "step {k}");
     }
+    // Dormand–Prince steps go from output time to output time, on the same grid.
+    let mut d = cannonball();
+    d["integrator"] = json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 });
+    let mut s = sim(&d);
+    for k in 1..=300u32 {
+        s.step().unwrap();
+        let decimal: f64 = format!("{}.{}", k / 10, k % 10).parse().unwrap();
+        assert_eq!(s.time(), decimal, "Dormand–Prince step {k}");
+    }
     // Recorded times, with either integrator, are the decimal output times.
     v["integrator"] = json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 });
     for v in [cannonball(), v] {

@@ -622,9 +622,10 @@ impl Simulation {
         match &self.stepper {
             Stepper::Rk4 { .. } => self.step_rk4(),
             Stepper::Dopri { .. } => {
+                // To the next output time, on the decimal grid.
                 let dt = self.scenario.output_step;
-                let k = (self.t / dt + 1e-9).floor() + 1.0;
-                self.advance_dopri(k * dt)
+                let k = (self.t / dt + 1e-9).floor() as u64 + 1;
+                self.advance_dopri(self.output_grid.at(k))
             }
         }
     }
