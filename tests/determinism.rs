@@ -118,7 +118,9 @@ fn dormand_prince_steps_land_on_exact_output_times() {
     let mut a = Simulation::new(scenario.clone()).unwrap();
     for k in 1..=300 {
         a.step().unwrap();
-        assert_eq!(a.time(), k as f64 * 0.1, "step {k}");
+        // The decimal output time (0.3, not 3 × 0.1 = 0.30000000000000004).
+        let decimal: f64 = format!("{}.{}", k / 10, k % 10).parse().unwrap();
+        assert_eq!(a.time(), decimal, "step {k}");
         assert_eq!(a.recorder().len(), k + 1);
     }
     let mut b = Simulation::new(scenario.clone()).unwrap();
