@@ -176,11 +176,8 @@ pub struct Simulation {
     /// A sample that could not be recorded for lack of memory, recorded first thing when
     /// the run goes on.
     pending_sample: bool,
-    /// The (trimmed) initial conditions, state and inputs `reset` returns to.
-    initial: InitialConditions,
-    initial_x: Vec<f64>,
-    initial_inputs: Vec<f64>,
-    trim: Option<TrimReport>,
+    /// What `reset` returns to, kept behind a pointer: a step never reads it.
+    start: Box<Start>,
     /// Stop conditions and their last values (below zero: holding).
     probes: Vec<Probe>,
     probe_values: Vec<f64>,
@@ -234,10 +231,12 @@ impl Simulation {
             next_event: 0,
             event_count: scenario.events.len(),
             pending_sample: false,
-            initial: scenario.initial,
-            initial_x: Vec::new(),
-            initial_inputs: Vec::new(),
-            trim: None,
+            start: Box::new(Start {
+                initial: scenario.initial,
+                initial_x: Vec::new(),
+                initial_inputs: Vec::new(),
+                trim: None,
+            }),
             probe_values: vec![0.0; probes.len()],
             probe_scratch: vec![0.0; probes.len()],
             probes,
@@ -257,12 +256,12 @@ impl Simulation {
         let mut initial = ic;
         // The inputs the scenario starts with (a re-trim starts from them, not from the
         // previous run's).
-        if !self.initial_inputs.is_empty() {
+        if !self.start.initial_inputs.is_empty() {
             for (i, &v) in self.scenario_inputs().iter().enumerate() {
                 let _ = self.model.vehicle.set_input_value(i, v);
             }
         }
-        self.trim = match &self.scenario.trim {
+        self.start.trim = match &self.scenario.trim {
             Some(spec) => Some(crate::trim::trim(&mut self.model, &mut initial, spec)?),
             None => None,
         };
@@ -279,10 +278,10 @@ impl Simulation {
                     .into(),
             ));
         }
-        self.initial = initial;
+        self.start.initial = initial;
         self.x.copy_from_slice(&x);
-        self.initial_x = x;
-        self.initial_inputs = self.model.vehicle.input_values().to_vec();
+        self.start.initial_x = x;
+        self.start.initial_inputs = self.model.vehicle.input_values().to_vec();
         self.t = 0.0;
         self.steps = 0;
         self.restart_integrator();
@@ -338,13 +337,13 @@ impl Simulation {
     /// What the trim found, if the scenario asked for one.
     #[must_use]
     pub fn trim(&self) -> Option<&TrimReport> {
-        self.trim.as_ref()
+        self.start.trim.as_ref()
     }
 
     /// The initial conditions the run starts from (after the trim).
     #[must_use]
     pub fn initial_conditions(&self) -> &InitialConditions {
-        &self.initial
+        &self.start.initial
     }
 
     /// Move the buffers a step touches (state, stepper scratch, stop-condition values) to
@@ -543,8 +542,8 @@ impl Simulation {
     /// Go back to t = 0 with the (trimmed) initial state, the initial inputs, no external
     /// loads and an empty history.
     pub fn reset(&mut self) {
-        self.x.copy_from_slice(&self.initial_x);
-        for (i, &v) in self.initial_inputs.iter().enumerate() {
+        self.x.copy_from_slice(&self.start.initial_x);
+        for (i, &v) in self.start.initial_inputs.iter().enumerate() {
             let _ = self.model.vehicle.set_input_value(i, v);
         }
         self.model.set_disturbance(Disturbance::default());
@@ -576,16 +575,21 @@ impl Simulation {
     /// [`reset`]: Simulation::reset
     pub fn reset_to(&mut self, ic: InitialConditions) -> Result<()> {
         let keep = (
-            self.initial,
-            self.initial_x.clone(),
-            self.initial_inputs.clone(),
-            self.trim.clone(),
+            self.start.initial,
+            self.start.initial_x.clone(),
+            self.start.initial_inputs.clone(),
+            self.start.trim.clone(),
         );
         self.model.set_disturbance(Disturbance::default());
         match self.start_from(ic) {
             Ok(()) => Ok(()),
             Err(e) => {
-                (self.initial, self.initial_x, self.initial_inputs, self.trim) = keep;
+                (
+                    self.start.initial,
+                    self.start.initial_x,
+                    self.start.initial_inputs,
+                    self.start.trim,
+                ) = keep;
                 self.reset();
                 Err(e)
             }
@@ -1236,6 +1240,15 @@ fn out_of_memory(t: f64) -> Error {
     Error::Simulation(format!(
         "out of memory recording the sample at t = {t} s (free other simulations, or record less)"
     ))
+}
+
+/// The (trimmed) initial conditions, state and inputs `reset` returns to, and the trim.
+#[derive(Clone, Debug)]
+struct Start {
+    initial: InitialConditions,
+    initial_x: Vec<f64>,
+    initial_inputs: Vec<f64>,
+    trim: Option<TrimReport>,
 }
 
 /// The buffers [`Simulation::rehome_hot`] replaced, to be dropped once every simulation of a
