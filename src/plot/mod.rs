@@ -445,6 +445,29 @@ fn legend_rows(entries: &[Entry], width: f64, style: &Style) -> Vec<Vec<(f64, us
     rows
 }
 
+/// The tools' curves not in `hidden`, with their tool numbers.
+fn shown<'a>(ids: &'a [String], curves: &'a [Curve], hidden: &[String]) -> Vec<(&'a String, &'a Curve)> {
+    ids.iter()
+        .zip(curves)
+        .filter(|(id, _)| !hidden.contains(id))
+        .collect()
+}
+
+/// The legend: aloft's entry (`wide`: its translucent wide line), then each shown tool's.
+fn legend_entries(label: &str, wide: bool, visible: &[(&String, &Curve)]) -> Vec<Entry> {
+    let mut entries = vec![Entry {
+        label: label.to_string(),
+        colour: OURS,
+        ours: wide,
+    }];
+    entries.extend(visible.iter().map(|(id, c)| Entry {
+        label: c.label.clone(),
+        colour: colour(id),
+        ours: false,
+    }));
+    entries
+}
+
 /// Draw a title and a legend strip at the top of `area`, and return the area below it.
 fn header<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
@@ -619,22 +642,8 @@ pub fn draw_values<DB: DrawingBackend>(
     view: &View,
 ) -> Result<Layout, String> {
     area.fill(&WHITE).map_err(err)?;
-    let visible: Vec<(&String, &Curve)> = fig
-        .tool_ids
-        .iter()
-        .zip(&fig.tools)
-        .filter(|(id, _)| !view.hidden.contains(id))
-        .collect();
-    let mut entries = vec![Entry {
-        label: "aloft".into(),
-        colour: OURS,
-        ours: true,
-    }];
-    entries.extend(visible.iter().map(|(id, c)| Entry {
-        label: c.label.clone(),
-        colour: colour(id),
-        ours: false,
-    }));
+    let visible = shown(&fig.tool_ids, &fig.tools, &view.hidden);
+    let entries = legend_entries("aloft", true, &visible);
     let body = header(area, &format!("{} ({})", fig.channel, fig.unit), &entries, style)?;
     let curves = || visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours));
     let full = bounds(curves(), None);
@@ -674,22 +683,8 @@ pub fn draw_errors<DB: DrawingBackend>(
     view: &View,
 ) -> Result<Layout, String> {
     area.fill(&WHITE).map_err(err)?;
-    let visible: Vec<(&String, &Curve)> = fig
-        .tool_ids
-        .iter()
-        .zip(&fig.tool_errors)
-        .filter(|(id, _)| !view.hidden.contains(id))
-        .collect();
-    let mut entries = vec![Entry {
-        label: fig.error.label.clone(),
-        colour: OURS,
-        ours: false,
-    }];
-    entries.extend(visible.iter().map(|(id, c)| Entry {
-        label: c.label.clone(),
-        colour: colour(id),
-        ours: false,
-    }));
+    let visible = shown(&fig.tool_ids, &fig.tool_errors, &view.hidden);
+    let entries = legend_entries(&fig.error.label, false, &visible);
     let title = format!("{} − NASA median ({})", fig.channel, fig.unit);
     let body = header(area, &title, &entries, style)?;
     let full = bounds(std::iter::once(&fig.ours), None);
@@ -736,22 +731,8 @@ pub fn draw_track<DB: DrawingBackend>(
     hidden: &[String],
 ) -> Result<Layout, String> {
     area.fill(&WHITE).map_err(err)?;
-    let visible: Vec<(&String, &Curve)> = fig
-        .tool_ids
-        .iter()
-        .zip(&fig.tools)
-        .filter(|(id, _)| !hidden.contains(id))
-        .collect();
-    let mut entries = vec![Entry {
-        label: "aloft (○ start, ● end)".into(),
-        colour: OURS,
-        ours: true,
-    }];
-    entries.extend(visible.iter().map(|(id, c)| Entry {
-        label: c.label.clone(),
-        colour: colour(id),
-        ours: false,
-    }));
+    let visible = shown(&fig.tool_ids, &fig.tools, hidden);
+    let entries = legend_entries("aloft (○ start, ● end)", true, &visible);
     let body = header(area, "ground track", &entries, style)?;
     let (x0, x1, y0, y1) = bounds(
         visible.iter().map(|(_, c)| *c).chain(std::iter::once(&fig.ours)),

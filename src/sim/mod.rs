@@ -250,6 +250,22 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// Time, step count, integrator, recording and stop back to a run that has not started
+    /// (the state is the caller's).
+    fn rewind(&mut self) {
+        self.t = 0.0;
+        self.steps = 0;
+        self.restart_integrator();
+        if let Stepper::Dopri { dp, .. } = &mut self.stepper {
+            dp.accepted = 0;
+            dp.rejected = 0;
+        }
+        self.recorder.clear();
+        self.next_output = 0;
+        self.pending_sample = false;
+        self.stopped = None;
+    }
+
     /// Set up t = 0 from initial conditions `ic`: trim, the events at t = 0, the initial
     /// state, the first sample and the stop conditions' first values.
     fn start_from(&mut self, ic: InitialConditions) -> Result<()> {
@@ -282,17 +298,7 @@ impl Simulation {
         self.x.copy_from_slice(&x);
         self.start.initial_x = x;
         self.start.initial_inputs = self.model.vehicle.input_values().to_vec();
-        self.t = 0.0;
-        self.steps = 0;
-        self.restart_integrator();
-        if let Stepper::Dopri { dp, .. } = &mut self.stepper {
-            dp.accepted = 0;
-            dp.rejected = 0;
-        }
-        self.recorder.clear();
-        self.next_output = 0;
-        self.pending_sample = false;
-        self.stopped = None;
+        self.rewind();
         self.record_current()?;
         self.start_probes();
         Ok(())
@@ -547,18 +553,8 @@ impl Simulation {
             let _ = self.model.vehicle.set_input_value(i, v);
         }
         self.model.set_disturbance(Disturbance::default());
-        self.t = 0.0;
-        self.steps = 0;
         self.next_event = self.scenario.events.iter().take_while(|e| e.at == 0.0).count();
-        self.restart_integrator();
-        if let Stepper::Dopri { dp, .. } = &mut self.stepper {
-            dp.accepted = 0;
-            dp.rejected = 0;
-        }
-        self.recorder.clear();
-        self.next_output = 0;
-        self.pending_sample = false;
-        self.stopped = None;
+        self.rewind();
         // The recorder held this sample before, so its memory is there.
         let _ = self.record_current();
         self.start_probes();

@@ -314,12 +314,7 @@ impl CaseView {
         scale: f64,
         #[wasm_bindgen(unchecked_param_type = "PlotView | undefined")] view: JsValue,
     ) -> Result<JsValue, JsError> {
-        let fig = self.figure(&channel, "drawValues")?;
-        let (view, style) = (view_arg(&view)?, style(scale)?);
-        let area = backend(canvas)?.into_drawing_area();
-        let layout = plot::draw_values(&area, &fig, &style, &view).map_err(|e| JsError::new(&e))?;
-        present(&area)?;
-        to_js(&css(layout, scale))
+        self.draw_time_figure(canvas, &channel, scale, &view, "drawValues", plot::draw_values)
     }
 
     /// Draw one channel's differences from the NASA median (aloft's and each tool's), as
@@ -332,12 +327,7 @@ impl CaseView {
         scale: f64,
         #[wasm_bindgen(unchecked_param_type = "PlotView | undefined")] view: JsValue,
     ) -> Result<JsValue, JsError> {
-        let fig = self.figure(&channel, "drawErrors")?;
-        let (view, style) = (view_arg(&view)?, style(scale)?);
-        let area = backend(canvas)?.into_drawing_area();
-        let layout = plot::draw_errors(&area, &fig, &style, &view).map_err(|e| JsError::new(&e))?;
-        present(&area)?;
-        to_js(&css(layout, scale))
+        self.draw_time_figure(canvas, &channel, scale, &view, "drawErrors", plot::draw_errors)
     }
 
     /// Draw the ground track (longitude against latitude) on `canvas` (`view.hidden` hides
@@ -381,6 +371,24 @@ impl CaseView {
         self.sim.recorder()
     }
 
+    /// A figure of one channel against time, drawn by `draw` on `canvas` (see `drawValues`).
+    fn draw_time_figure(
+        &self,
+        canvas: JsValue,
+        channel: &JsValue,
+        scale: f64,
+        view: &JsValue,
+        what: &str,
+        draw: TimeFigure,
+    ) -> Result<JsValue, JsError> {
+        let fig = self.figure(channel, what)?;
+        let (view, style) = (view_arg(view)?, style(scale)?);
+        let area = backend(canvas)?.into_drawing_area();
+        let layout = draw(&area, &fig, &style, &view).map_err(|e| JsError::new(&e))?;
+        present(&area)?;
+        to_js(&css(layout, scale))
+    }
+
     fn figure(&self, channel: &JsValue, what: &str) -> Result<ChannelFigure, JsError> {
         let channel = string_arg(channel, &format!("{what}: channel"))?;
         channel_figure(self.recorder(), &self.tools, &channel, self.spec.as_ref()).ok_or_else(|| {
@@ -390,6 +398,14 @@ impl CaseView {
         })
     }
 }
+
+/// [`plot::draw_values`] or [`plot::draw_errors`] on the page's canvases.
+type TimeFigure = fn(
+    &DrawingArea<CanvasBackend, plotters::coord::Shift>,
+    &ChannelFigure,
+    &Style,
+    &View,
+) -> Result<Layout, String>;
 
 /// Whether case `spec` leaves tool `tool` out of every compared channel.
 fn excluded_everywhere(spec: &VerificationSpec, tool: &str) -> bool {
