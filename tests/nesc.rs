@@ -685,12 +685,35 @@ fn nesc_the_web_pages_compact_data_verifies_to_the_same_figures() {
         let mut unpinned = case.spec.clone();
         unpinned.files.clear();
         let (tools_compact, _) = check::vet(&unpinned, &compact).unwrap();
-        // The binary form the page downloads holds the same data, bit for bit.
+        // The binary form the page downloads holds the same data, bit for bit, in its two
+        // parts (the channels the page draws first, and the rest) put back together.
         let tools_binary: Vec<check::ToolData> = tools_compact
             .iter()
-            .map(|t| check::ToolData::from_binary(&t.tool, "bin", &t.to_binary()).unwrap())
+            .map(|t| {
+                let (first, more) = t.split(&aloft::plot::PAGE_CHANNELS);
+                let mut whole = check::ToolData::from_binary(&t.tool, "bin", &first.to_binary()).unwrap();
+                whole
+                    .merge(
+                        check::ToolData::from_binary(&t.tool, "more.bin", &more.to_binary()).unwrap(),
+                        "bin",
+                    )
+                    .unwrap();
+                whole
+            })
             .collect();
-        assert_eq!(tools_binary, tools_compact, "case {id}");
+        for (b, t) in tools_binary.iter().zip(&tools_compact) {
+            assert_eq!(b.time, t.time, "case {id}");
+            assert_eq!(b.columns.len(), t.columns.len(), "case {id}");
+            for c in &t.columns {
+                assert_eq!(
+                    b.column_def(&c.name),
+                    Some(c),
+                    "case {id}, sim {}, {}",
+                    t.tool,
+                    c.name
+                );
+            }
+        }
         let a = check::compare_case(&case.spec, &sim, &twin, &tools_full, data.clone());
         let b = check::compare_case(&case.spec, &sim, &twin, &tools_compact, data.clone());
         let c = check::compare_case(&case.spec, &sim, &twin, &tools_binary, data);

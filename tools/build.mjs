@@ -35,7 +35,8 @@ manifest.main = "index.js";
 manifest.types = "index.d.ts";
 manifest.files = [...new Set(["index.js", "index.d.ts", "README.md", ...manifest.files])];
 writeFileSync(path.join(root, "pkg/package.json"), `${JSON.stringify(manifest, null, 2)}\n`);
-run("wasm-pack", ["build", "--release", "--target", "web", "--out-dir", "www/pkg", "--no-pack", "--", "--features", "web"]);
+// The page's module is built for size (profile "web" in Cargo.toml: a fifth less to download).
+run("wasm-pack", ["build", "--profile", "web", "--target", "web", "--out-dir", "www/pkg", "--no-pack", "--", "--features", "web"]);
 
 rmSync(path.join(root, "www/data"), { recursive: true, force: true });
 if (existsSync(path.join(data, "Atmospheric_checkcases"))) {

@@ -47,49 +47,57 @@ let uploads = {}; // DAVE-ML files the user gave the editor: reference -> text
 
 // ---------------------------------------------------------------- data
 
-/** Fetch a text file; the gzip copy first when the page has them and the browser can inflate. */
-async function fetchText(url) {
+/**
+ * Fetch a file as text or bytes (`as`: "text" | "bytes"): the gzip copy first when the page has
+ * them and the browser can inflate, else the plain file.
+ */
+async function fetchFile(url, as) {
+  const read = (response) => (as === "text" ? response.text() : response.arrayBuffer().then((b) => new Uint8Array(b)));
   if (index.compressed && typeof DecompressionStream === "function") {
     try {
       const r = await fetch(`${url}.gz`);
-      if (r.ok) {
-        const stream = r.body.pipeThrough(new DecompressionStream("gzip"));
-        return await new Response(stream).text();
-      }
+      if (r.ok) return await read(new Response(r.body.pipeThrough(new DecompressionStream("gzip"))));
     } catch {
       // fall back to the plain file
     }
   }
   const r = await fetch(url);
   if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
-  return r.text();
+  return read(r);
 }
 
-/** Fetch a binary file, as fetchText does. */
-async function fetchBytes(url) {
-  if (index.compressed && typeof DecompressionStream === "function") {
-    try {
-      const r = await fetch(`${url}.gz`);
-      if (r.ok) return new Uint8Array(await new Response(r.body.pipeThrough(new DecompressionStream("gzip"))).arrayBuffer());
-    } catch {
-      // fall back to the plain file
-    }
+const fetchText = (url) => fetchFile(url, "text");
+
+// Downloaded NASA files, by URL, for the page's lifetime (a case shown again, or completed
+// when its table opens, downloads nothing twice). Failures are not kept: they are tried again.
+const fileCache = new Map();
+
+function cached(url, load) {
+  if (!fileCache.has(url)) {
+    fileCache.set(url, load().catch((e) => {
+      fileCache.delete(url);
+      throw e;
+    }));
   }
-  const r = await fetch(url);
-  if (!r.ok) throw new Error(`${url}: HTTP ${r.status}`);
-  return new Uint8Array(await r.arrayBuffer());
+  return fileCache.get(url);
 }
 
 /**
  * One of the case's NASA files: the exact compact binary form `aloft web-data` writes next to
- * the reduced CSV (a third of its size compressed), else the CSV.
+ * the reduced CSV (a third of its size compressed), else the CSV. The binary form is in two
+ * parts: the channels the page draws first (`.bin`), which a first visit downloads, and, with
+ * `complete`, the rest (`.more.bin`); the value is then `[first, more]`.
  */
-async function fetchToolFile(id, name) {
+async function fetchToolFile(id, name, complete) {
+  const stem = `data/${id}/${name.replace(/\.csv$/, "")}`;
+  let first;
   try {
-    return await fetchBytes(`data/${id}/${name.replace(/\.csv$/, ".bin")}`);
+    first = await cached(`${stem}.bin`, () => fetchFile(`${stem}.bin`, "bytes"));
   } catch {
-    return fetchText(`data/${id}/${name}`);
+    return cached(`${stem}.csv`, () => fetchText(`data/${id}/${name}`)); // the whole file
   }
+  if (!complete || !index.cases[id]?.more) return first;
+  return [first, await cached(`${stem}.more.bin`, () => fetchFile(`${stem}.more.bin`, "bytes"))];
 }
 
 async function loadIndex() {
@@ -102,8 +110,11 @@ async function loadIndex() {
   }
 }
 
-/** The case's NASA files that load; the ones that do not are named, not fatal. */
-async function loadFiles(id, mine) {
+/**
+ * The case's NASA files that load (with `complete`, every part of each); the ones that do not
+ * are named, not fatal.
+ */
+async function loadFiles(id, mine, complete) {
   const entry = index.cases[id];
   const names = entry?.files ?? [];
   let done = 0;
@@ -113,7 +124,7 @@ async function loadFiles(id, mine) {
   progress();
   const results = await Promise.allSettled(
     names.map(async (name) => {
-      const text = await fetchToolFile(id, name);
+      const text = await fetchToolFile(id, name, complete);
       done++;
       progress();
       return [name, text];
@@ -226,17 +237,21 @@ function verdictText(id, report, edited) {
   if (edited) return `Edited scenario, run on its own (no verification against NASA's data).`;
   if (!report || report.status === "no-data") return `Case ${id}: no NASA data, aloft only`;
   const passing = report.channels.filter((c) => c.pass).length;
+  const deferred = view.deferred().length;
+  // A first visit verifies the channels drawn; the table verifies the rest.
+  const which = deferred ? " drawn" : "";
+  const rest = deferred ? `; the verification table checks the other ${deferred}` : "";
   const leftOut = new Set(view.tools().filter((t) => t.excluded).map((t) => t.id));
   const compared = report.tools.filter((t) => !leftOut.has(t));
   const tools = `NASA sims ${compared.join(", ")}` +
     (leftOut.size ? ` (sim ${[...leftOut].join(", ")} left out, as CASES.md says)` : "");
   const total = report.channels.length + report.missing.length;
   if (report.status === "incomplete") {
-    return `Case ${id} incomplete: ${passing}/${total} channels pass against the ${tools} that loaded ` +
-      `(missing: ${report.data.missing.join(", ")})`;
+    return `Case ${id} incomplete: ${passing}/${total}${which} channels pass against the ${tools} that loaded ` +
+      `(missing: ${report.data.missing.join(", ")})${rest}`;
   }
   if (report.status === "data-mismatch") return `Case ${id}: NASA's files differ from the pinned ones; not verified`;
-  return `Case ${id} ${report.status === "pass" ? "passes" : "FAILS"} on ${passing}/${total} channels against ${tools}`;
+  return `Case ${id} ${report.status === "pass" ? "passes" : "FAILS"} on ${passing}/${total}${which} channels against ${tools}${rest}`;
 }
 
 // ---------------------------------------------------------------- figures
@@ -477,8 +492,14 @@ function save(name, blob) {
 $("#download-csv").addEventListener("click", () => {
   if (view) save(`${fileStem()}.csv`, new Blob([view.csv()], { type: "text/csv" }));
 });
-$("#download-report").addEventListener("click", () => {
+// The table shows every compared channel: opening it completes a case shown from its first part.
+$("#table-details").addEventListener("toggle", () => {
+  if ($("#table-details").open && view?.deferred().length && shown && !shown.edited) show(shown.id, null, true);
+});
+$("#download-report").addEventListener("click", async () => {
   if (!view) return;
+  // The report of every channel, not of the drawn ones only.
+  if (view.deferred().length && shown && !shown.edited && !(await show(shown.id, null, true))) return;
   const report = view.report() ?? { scenario: shown?.edited, note: "an edited scenario is not verified" };
   save(`${fileStem()}-report.json`, new Blob([`${JSON.stringify(report, null, 2)}\n`], { type: "application/json" }));
 });
@@ -486,13 +507,20 @@ $("#zoom-reset").addEventListener("click", () => setWindow(0, Infinity));
 
 // ---------------------------------------------------------------- showing a case or an edited scenario
 
-async function show(id, edited = null) {
+/**
+ * Show case `id` (or the `edited` scenario). A first visit downloads and verifies only the
+ * channels the figures draw (`first` in data/index.json); the rest of NASA's data downloads,
+ * and every channel is verified, with `complete` or once the verification table is open.
+ */
+async function show(id, edited = null, complete = false) {
   const mine = ++generation;
   $("#message").hidden = true;
+  const entry = index.cases[id];
+  const whole = complete || $("#table-details").open || !entry?.more || !entry?.first;
   try {
     const [{ files, failed }, models] = edited
       ? [{ files: {}, failed: [] }, { ...(await loadModels(id)), ...uploads }]
-      : await Promise.all([loadFiles(id, mine), loadModels(id)]);
+      : await Promise.all([loadFiles(id, mine, whole), loadModels(id)]);
     if (mine !== generation) return; // the user picked another case meanwhile
     setStatus("loading", edited ? "Running the edited scenario…" : `Running case ${id}…`);
     // Let the status paint before the run takes the thread.
@@ -500,7 +528,7 @@ async function show(id, edited = null) {
     if (mine !== generation) return;
     const next = edited
       ? aloft.CaseView.fromScenario(edited, models)
-      : new aloft.CaseView(id, files, index.cases[id]?.data, models);
+      : new aloft.CaseView(id, files, entry?.data, models, whole ? undefined : { channels: entry.first });
     view?.free();
     view = next;
     const sameCase = shown?.id === id;
@@ -541,6 +569,8 @@ async function show(id, edited = null) {
           "Build it with the data folder (npm run build -- --data DIR).";
       note.hidden = false;
     }
+    // How many compared channels wait for the rest of the data (for whoever inspects the page).
+    document.body.dataset.deferred = String(view.deferred().length);
     const verdict = verdictText(id, report, edited);
     $("#verdict").textContent = verdict;
     drawAll();

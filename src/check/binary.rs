@@ -162,6 +162,70 @@ impl ToolData {
     }
 }
 
+impl ToolData {
+    /// This data in two parts with the same times: the columns named in `first` (in this
+    /// data's order), and the rest. The page downloads the first part of each tool for the
+    /// figures it draws first and the rest when the whole table is asked for; [`merge`]
+    /// puts them back together.
+    ///
+    /// [`merge`]: ToolData::merge
+    #[must_use]
+    pub fn split(&self, first: &[&str]) -> (Self, Self) {
+        let part = |keep: bool| Self {
+            tool: self.tool.clone(),
+            time: self.time.clone(),
+            columns: self
+                .columns
+                .iter()
+                .filter(|c| first.contains(&c.name.as_str()) == keep)
+                .cloned()
+                .collect(),
+        };
+        (part(true), part(false))
+    }
+
+    /// Add the columns of `other`, another part of the same tool's data (see [`split`]),
+    /// that this data does not have yet (a column both have keeps this data's values).
+    ///
+    /// # Errors
+    /// [`Error::Data`] naming `source` when `other` is another tool's or its times differ:
+    /// parts of different files cannot be compared as one.
+    ///
+    /// [`split`]: ToolData::split
+    pub fn merge(&mut self, other: Self, source: &str) -> Result<()> {
+        let err = |message: String| Error::Data {
+            file: source.to_string(),
+            line: 0,
+            message,
+        };
+        if other.tool != self.tool {
+            return Err(err(format!(
+                "a part of sim {}'s data cannot join sim {}'s",
+                other.tool, self.tool
+            )));
+        }
+        let same_times = other.time.len() == self.time.len()
+            && other
+                .time
+                .iter()
+                .zip(&self.time)
+                .all(|(a, b)| a.to_bits() == b.to_bits());
+        if !same_times {
+            return Err(err(format!(
+                "its parts have different times ({} and {} rows, or different values): they are not one file's",
+                self.time.len(),
+                other.time.len()
+            )));
+        }
+        for c in other.columns {
+            if self.column_def(&c.name).is_none() {
+                self.columns.push(c);
+            }
+        }
+        Ok(())
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -199,6 +263,46 @@ mod tests {
         // "time" column is data).
         let d = ToolData::parse("05", "a.csv", "time,time,x\n0,1,2\n0.1,3,4\n").unwrap();
         assert_eq!(ToolData::from_binary("05", "x.bin", &d.to_binary()).unwrap(), d);
+    }
+
+    #[test]
+    fn split_parts_merge_back_into_the_same_data() {
+        let csv =
+            "time,altitudeMsl_ft,eulerAngle_deg_Yaw,mach\n0.0,30000.0,90.0,0.5\n0.1,29999.84,90.1,0.51\n";
+        let d = ToolData::parse("05", "a.csv", csv).unwrap();
+        let (first, rest) = d.split(&["eulerAngle_deg_Yaw", "latitude_deg"]);
+        assert_eq!(first.columns.len(), 1);
+        assert_eq!(rest.columns.len(), 2);
+        let mut back = ToolData::from_binary("05", "a.bin", &first.to_binary()).unwrap();
+        back.merge(
+            ToolData::from_binary("05", "a.more.bin", &rest.to_binary()).unwrap(),
+            "a",
+        )
+        .unwrap();
+        // The same columns and values (the merged order is first part, then the rest).
+        for c in &d.columns {
+            assert_eq!(back.column_def(&c.name), Some(c), "{}", c.name);
+        }
+        assert_eq!(back.columns.len(), d.columns.len());
+        // Merging a part twice adds nothing.
+        let before = back.clone();
+        back.merge(rest.clone(), "a").unwrap();
+        assert_eq!(back, before);
+        // Parts of different files are refused.
+        let other = ToolData::parse("05", "b.csv", "time,mach\n0.0,0.5\n0.2,0.51\n").unwrap();
+        let e = back.clone().merge(other, "a").unwrap_err().to_string();
+        assert!(e.contains("different times"), "{e}");
+        let e = back
+            .merge(
+                ToolData {
+                    tool: "04".into(),
+                    ..rest
+                },
+                "a",
+            )
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("sim 04"), "{e}");
     }
 
     #[test]

@@ -12,6 +12,19 @@ use crate::check::{median_spread, ToolData, VerificationSpec};
 use crate::math::wrap_deg;
 use crate::sim::{channel, Recorder};
 
+/// The channels the web page draws first: the Euler angles and the geodetic position (their
+/// values, their differences from the NASA median, and the ground track). A first visit of a
+/// case downloads NASA's data of these channels only, and the rest when the verification table
+/// is opened (`aloft web-data` writes the two parts).
+pub const PAGE_CHANNELS: [&str; 6] = [
+    "eulerAngle_deg_Yaw",
+    "eulerAngle_deg_Pitch",
+    "eulerAngle_deg_Roll",
+    "latitude_deg",
+    "longitude_deg",
+    "altitudeMsl_ft",
+];
+
 /// One curve.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Curve {

@@ -239,16 +239,32 @@ pub enum ToolFile {
     Binary(Vec<u8>),
 }
 
-/// Case `id`'s NASA files as [`files`] takes them, where each value may also be a `Uint8Array`
-/// of the compact binary form.
+/// One part of a tool file: CSV text or the binary form.
 #[cfg(feature = "web")]
-pub fn tool_files(v: &JsValue, id: &str) -> Result<Vec<(String, ToolFile)>, JsError> {
+fn tool_file(value: &JsValue, at: &str) -> Result<ToolFile, JsError> {
+    if let Some(text) = value.as_string() {
+        return Ok(ToolFile::Text(text));
+    }
+    let bytes = uint8_array(value, at).map_err(|_| {
+        JsError::new(&format!(
+            "{at}: expected the file's CSV text or its compact binary form (a Uint8Array), got {}",
+            kind(value)
+        ))
+    })?;
+    Ok(ToolFile::Binary(bytes.to_vec()))
+}
+
+/// Case `id`'s NASA files as [`files`] takes them, where each value may also be a `Uint8Array`
+/// of the compact binary form, or an array of such parts of one file (the page downloads a
+/// file's first part, then the rest: `[first, more]`).
+#[cfg(feature = "web")]
+pub fn tool_files(v: &JsValue, id: &str) -> Result<Vec<(String, Vec<ToolFile>)>, JsError> {
     if v.is_null() || v.is_undefined() {
         return Ok(Vec::new());
     }
     if !is_plain_object(v) {
         return Err(JsError::new(
-            "files: expected a plain object of { fileName: csvText | Uint8Array }",
+            "files: expected a plain object of { fileName: csvText | Uint8Array | parts[] }",
         ));
     }
     let mut out = Vec::new();
@@ -258,20 +274,26 @@ pub fn tool_files(v: &JsValue, id: &str) -> Result<Vec<(String, ToolFile)>, JsEr
                 "files: '{name}' is not one of case {id}'s NASA files (Atmos_{id}_sim_<nn>.csv)"
             )));
         }
-        let file = match value.as_string() {
-            Some(text) => ToolFile::Text(text),
-            None => ToolFile::Binary(
-                uint8_array(&value, &format!("files['{name}']"))
-                    .map_err(|_| {
-                        JsError::new(&format!(
-                            "files['{name}']: expected the file's CSV text or its compact binary form (a Uint8Array), got {}",
-                            kind(&value)
-                        ))
-                    })?
-                    .to_vec(),
-            ),
+        let at = format!("files['{name}']");
+        let parts = if value.is_object() && is_array(&value, &at).map_err(|e| JsError::new(&e.to_string()))? {
+            let array: &js_sys::Array = value.unchecked_ref();
+            if array.length() == 0 || array.length() > 8 {
+                return Err(JsError::new(&format!(
+                    "{at}: expected 1 to 8 parts of the file, got {}",
+                    array.length()
+                )));
+            }
+            (0..array.length())
+                .map(|i| {
+                    let part = Reflect::get_u32(&value, i)
+                        .map_err(|e| JsError::new(&format!("{at}[{i}] cannot be read: {}", thrown(&e))))?;
+                    tool_file(&part, &format!("{at}[{i}]"))
+                })
+                .collect::<Result<Vec<_>, _>>()?
+        } else {
+            vec![tool_file(&value, &at)?]
         };
-        out.push((name, file));
+        out.push((name, parts));
     }
     out.sort_by(|a, b| a.0.cmp(&b.0));
     Ok(out)

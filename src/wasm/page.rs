@@ -22,6 +22,9 @@ pub struct CaseView {
     /// Tools the case leaves out of every channel, whose files the page does not download.
     left_out: Vec<String>,
     report: Option<CaseReport>,
+    /// The case's channels left out of `report` (`options.channels`): verified once the
+    /// page has their data.
+    deferred: Vec<String>,
     notices: Vec<String>,
     run_ms: f64,
     verify_ms: f64,
@@ -75,24 +78,52 @@ fn view_arg(v: &JsValue) -> Result<View, JsError> {
     })
 }
 
+/// Read one part of a tool file.
+fn read_part(
+    reduced: &VerificationSpec,
+    id: &str,
+    name: &str,
+    file: ToolFile,
+) -> crate::error::Result<Vec<ToolData>> {
+    match file {
+        ToolFile::Text(text) => check::vet(reduced, &[(name.to_string(), text)]).map(|(t, _)| t),
+        ToolFile::Binary(bytes) => {
+            let tool = check::tool_from_file_name(id, name).unwrap_or_default();
+            ToolData::from_binary(&tool, name, &bytes).map(|t| vec![t])
+        }
+    }
+}
+
+/// Read a tool file given in parts (see `tool_files`) as one.
+fn read_file(
+    reduced: &VerificationSpec,
+    id: &str,
+    name: &str,
+    parts: Vec<ToolFile>,
+) -> crate::error::Result<Vec<ToolData>> {
+    let mut whole: Option<ToolData> = None;
+    for part in parts {
+        for t in read_part(reduced, id, name, part)? {
+            match whole.as_mut() {
+                Some(w) => w.merge(t, name)?,
+                None => whole = Some(t),
+            }
+        }
+    }
+    Ok(whole.into_iter().collect())
+}
+
 /// The files that read, and a notice for each that does not: a damaged reference file
 /// leaves its tool out of the comparison instead of failing the whole case.
 fn readable(
     spec: &VerificationSpec,
-    given: Vec<(String, ToolFile)>,
+    given: Vec<(String, Vec<ToolFile>)>,
 ) -> (Vec<ToolData>, Vec<String>, Vec<String>) {
     let mut reduced = spec.clone();
     reduced.files.clear();
     let (mut tools, mut bad, mut notices) = (Vec::new(), Vec::new(), Vec::new());
-    for (name, file) in given {
-        let read = match file {
-            ToolFile::Text(text) => check::vet(&reduced, &[(name.clone(), text)]).map(|(t, _)| t),
-            ToolFile::Binary(bytes) => {
-                let tool = check::tool_from_file_name(&spec.id, &name).unwrap_or_default();
-                ToolData::from_binary(&tool, &name, &bytes).map(|t| vec![t])
-            }
-        };
-        match read {
+    for (name, parts) in given {
+        match read_file(&reduced, &spec.id, &name, parts) {
             Ok(t) => tools.extend(t),
             Err(e) => {
                 notices.push(format!("{name} could not be read and is left out: {e}"));
@@ -104,11 +135,24 @@ fn readable(
     (tools, bad, notices)
 }
 
+/// What `CaseView`'s constructor takes as its options.
+#[derive(serde::Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+struct CaseOptions {
+    /// Verify only these of the case's channels (the page's first visit, whose files hold
+    /// only the channels it draws first).
+    channels: Option<Vec<String>>,
+}
+
 #[wasm_bindgen]
 impl CaseView {
     /// Run case `id` (its NASA model files in `models`, see `caseModelFiles`) and verify it
     /// against `files` (`{ fileName: csvText }`, or with `vetted` also the compact binary
-    /// form `aloft web-data` writes, as a `Uint8Array`; may be empty).
+    /// form `aloft web-data` writes, as a `Uint8Array`, or a file's parts as an array
+    /// `[first, more]`; may be empty).
+    ///
+    /// `options.channels` verifies only those of the case's channels (the page's first visit
+    /// downloads only the data of the channels it draws first); `deferred` names the others.
     ///
     /// `vetted` is what `aloft web-data` found when it checked NASA's original files against
     /// the case's SHA-256 pins (the page's files are reduced copies of the ones that matched,
@@ -119,23 +163,51 @@ impl CaseView {
     #[wasm_bindgen(constructor)]
     pub fn new(
         #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,
-        #[wasm_bindgen(unchecked_param_type = "Record<string, string | Uint8Array>")] tool_files_arg: JsValue,
+        #[wasm_bindgen(
+            unchecked_param_type = "Record<string, string | Uint8Array | (string | Uint8Array)[]>"
+        )]
+        tool_files_arg: JsValue,
         #[wasm_bindgen(unchecked_param_type = "DataReport | undefined")] vetted: JsValue,
         #[wasm_bindgen(unchecked_param_type = "ModelFiles")] models: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "{ channels?: ChannelName[] } | undefined")] options: JsValue,
     ) -> Result<CaseView, JsError> {
         let id = string_arg(&id, "CaseView: id")?;
         let files = tool_files(&tool_files_arg, &id)?;
         let models = model_files(&models, "CaseView: models")?;
+        let options: CaseOptions = if options.is_undefined() || options.is_null() {
+            CaseOptions::default()
+        } else {
+            let value = to_json(&options, "options").map_err(js_error)?;
+            serde_json::from_value(value).map_err(|e| JsError::new(&format!("CaseView: options: {e}")))?
+        };
         let case = check::case(&id, &models).map_err(js_error)?;
+        // The channels verified now; the others are deferred (`deferred` names them).
+        let mut compared = case.spec.clone();
+        let mut deferred = Vec::new();
+        if let Some(only) = &options.channels {
+            if let Some(c) = only.iter().find(|c| !case.spec.channels.contains(c)) {
+                return Err(JsError::new(&format!(
+                    "CaseView: options.channels: '{c}' is not one of case {id}'s compared channels"
+                )));
+            }
+            (compared.channels, deferred) =
+                case.spec.channels.iter().cloned().partition(|c| only.contains(c));
+        }
         let mut notices = Vec::new();
         let mut left_out: Vec<String> = Vec::new();
         let (tools, data) = if vetted.is_undefined() || vetted.is_null() {
             // NASA's own files: checked against the case's pins, as verifyCase does.
             let mut texts = Vec::new();
-            for (name, file) in files {
-                match file {
-                    ToolFile::Text(text) => texts.push((name, text)),
-                    ToolFile::Binary(_) => {
+            for (name, mut parts) in files {
+                match (parts.pop(), parts.is_empty()) {
+                    (Some(ToolFile::Text(text)), true) => texts.push((name, text)),
+                    (Some(ToolFile::Text(_)), false) => {
+                        return Err(JsError::new(&format!(
+                            "files['{name}']: NASA's own file is one text, not parts (parts are the page's reduced copy; \
+                             give them with the `vetted` report of the original files)"
+                        )))
+                    }
+                    _ => {
                         return Err(JsError::new(&format!(
                             "files['{name}']: the compact binary form is the page's reduced copy, which cannot match \
                              the case's SHA-256 pins; give it with the `vetted` report of the original files"
@@ -182,7 +254,7 @@ impl CaseView {
         let run_ms = now_ms() - t0;
         let t1 = now_ms();
         let twin = check::dispersed_run(sim.scenario()).map_err(js_error)?;
-        let mut report = check::compare_case(&case.spec, &sim, &twin, &tools, data);
+        let mut report = check::compare_case(&compared, &sim, &twin, &tools, data);
         // The report names the tools as `aloft verify` does, the ones left out included.
         report.tools.extend(left_out.iter().cloned());
         report.tools.sort();
@@ -193,6 +265,7 @@ impl CaseView {
             tools,
             left_out,
             report: Some(report),
+            deferred,
             notices,
             run_ms,
             verify_ms,
@@ -221,6 +294,7 @@ impl CaseView {
             tools: Vec::new(),
             left_out: Vec::new(),
             report: None,
+            deferred: Vec::new(),
             notices: Vec::new(),
             run_ms: now_ms() - t0,
             verify_ms: 0.0,
@@ -235,6 +309,13 @@ impl CaseView {
             Some(r) => to_js(r),
             None => Ok(JsValue::NULL),
         }
+    }
+
+    /// The case's compared channels this view has not verified (`options.channels` left them
+    /// out), in the case's order; empty when the report covers the whole case.
+    #[wasm_bindgen(unchecked_return_type = "ChannelName[]")]
+    pub fn deferred(&self) -> Result<JsValue, JsError> {
+        to_js(&self.deferred)
     }
 
     /// Reference files that did not load or did not read, each in a sentence.

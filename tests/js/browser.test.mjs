@@ -112,10 +112,52 @@ function csvValueAt(text, name, t) {
   return undefined;
 }
 
+/** Open the verification table and wait until the case on screen is verified on every channel. */
+async function openTable(page) {
+  if (!(await page.$eval("#table-details", (d) => d.open))) await page.click("#table-details > summary");
+  await page.waitForFunction(() => document.body.dataset.status === "ready" && document.body.dataset.deferred === "0", null, { timeout: 60_000 });
+}
+
+/** Bytes a page has downloaded: the document and every resource, headers included. */
+function downloaded(page) {
+  return page.evaluate(() => performance.getEntriesByType("navigation").concat(performance.getEntriesByType("resource"))
+    .reduce((sum, e) => sum + (e.transferSize || e.encodedBodySize), 0));
+}
+
+test("a first visit of every case downloads at most 0.5 MB and verifies the drawn channels as the Node API does", async () => {
+  const sizes = {};
+  for (const id of caseIds()) {
+    // A new page is a new browser context: nothing cached.
+    const { page, errors } = await open();
+    await page.goto(`${base}#case=${id}`);
+    const { status, text } = await settled(page);
+    assert.equal(status, "ready", `case ${id}: ${text}`);
+    sizes[id] = await downloaded(page);
+    assert.ok(sizes[id] <= 500_000, `case ${id}: the first visit downloads ${sizes[id]} bytes`);
+    if (WITH_DATA.includes(id)) {
+      // The channels the figures draw are verified as the Node API verifies them on NASA's
+      // original files; the table says the others wait for it.
+      const report = verifyCase(id, caseFiles(dataDir(), id), caseModels(dataDir(), id));
+      const drawn = await page.$$eval("figure[data-kind=values]", (f) => f.map((x) => x.dataset.channel));
+      const rows = await page.$$eval("#summary-table tbody tr", (r) => r.map((x) => [x.dataset.channel, x.dataset.pass]));
+      const expected = report.channels.filter((c) => drawn.includes(c.name)).map((c) => [c.name, String(c.pass)]);
+      assert.deepEqual(rows, expected, `case ${id}: the drawn channels`);
+      const rest = report.channels.length - expected.length;
+      assert.equal(await page.evaluate(() => document.body.dataset.deferred), String(rest));
+      if (rest > 0) assert.match(text, new RegExp(`/${expected.length} drawn channels .*the verification table checks the other ${rest}$`));
+    }
+    assert.deepEqual(errors, [], `case ${id}: console errors`);
+    await page.close();
+  }
+  console.log(`first visit, bytes downloaded: ${JSON.stringify(sizes)}`);
+});
+
 test("every defined case is drawn, with the verification the Node API computes", async () => {
   const { page, errors } = await open();
   await page.goto(base);
   assert.equal((await settled(page)).status, "ready");
+  // With the table open, every case is verified on every channel.
+  await openTable(page);
   const ids = await page.$$eval("#case option", (o) => o.map((x) => x.value));
   assert.deepEqual(ids, caseIds());
   for (const id of ids) {
@@ -452,8 +494,9 @@ test("a missing NASA file leaves its tool out, with a notice, and the case is ve
   const { page, errors } = await open();
   await page.route(/\/data\/09\/Atmos_09_sim_03\.(csv|bin)(\.gz)?$/, (route) => route.fulfill({ status: 404, body: "not found" }));
   await page.goto(`${base}#case=09`);
-  const { status, text } = await settled(page);
-  assert.equal(status, "ready");
+  assert.equal((await settled(page)).status, "ready");
+  await openTable(page);
+  const text = await page.textContent("#status");
   assert.match(text, /^Case 09 incomplete: \d+\/\d+ channels pass against the NASA sims 01, 02, 04, 05, 06 that loaded \(missing: Atmos_09_sim_03\.csv\)/);
   assert.ok(await page.isVisible("#notices"));
   assert.match(await page.textContent("#notices"), /Atmos_09_sim_03\.csv did not load/);
@@ -464,18 +507,22 @@ test("a missing NASA file leaves its tool out, with a notice, and the case is ve
   const node = verifyCase("09", files, caseModels(dataDir(), "09"));
   const rows = await page.$$eval("#summary-table tbody tr", (r) => r.map((x) => [x.dataset.channel, x.dataset.pass]));
   assert.deepEqual(rows, node.channels.map((c) => [c.name, String(c.pass)]));
-  // A damaged file is left out the same way.
-  await page.unroute(/\/data\/09\//);
-  // Damaged: bytes that are not the binary form (and, had the page fallen back to it, a CSV
-  // with a field that is not a number).
-  await page.route(/\/data\/09\/Atmos_09_sim_05\.bin(\.gz)?$/, (route) => route.fulfill({ status: 200, body: "ALOFTTD1garbage" }));
-  await page.selectOption("#case", "01");
-  await settled(page);
-  await page.selectOption("#case", "09");
-  await page.waitForFunction(() => /^Case 09 incomplete/.test(document.querySelector("#status").textContent));
-  assert.match(await page.textContent("#notices"), /Atmos_09_sim_05\.csv could not be read and is left out: .*(header|bytes)/);
   assert.deepEqual(errors.filter((e) => !/404/.test(e)), []);
   await page.close();
+  // A damaged file is left out the same way (a new page: the last one keeps what it downloaded).
+  // Damaged: bytes that are not the binary form (and, had the page fallen back to it, a CSV
+  // with a field that is not a number); in the first part, and in the rest.
+  for (const part of ["bin", "more\\.bin"]) {
+    const { page, errors } = await open();
+    await page.route(new RegExp(`/data/09/Atmos_09_sim_05\\.${part}(\\.gz)?$`), (route) => route.fulfill({ status: 200, body: "ALOFTTD1garbage" }));
+    await page.goto(`${base}#case=09`);
+    await settled(page);
+    await openTable(page);
+    assert.match(await page.textContent("#status"), /^Case 09 incomplete/, part);
+    assert.match(await page.textContent("#notices"), /Atmos_09_sim_05\.csv could not be read and is left out: .*(header|bytes)/, part);
+    assert.deepEqual(errors, [], part);
+    await page.close();
+  }
 });
 
 test("on a phone the page fits its width, one figure per row, legends inside each figure, a sticky table column", async () => {
@@ -484,6 +531,7 @@ test("on a phone the page fits its width, one figure per row, legends inside eac
   for (const id of ["09", "11"]) {
     await page.goto(`${base}#case=${id}`);
     assert.equal((await settled(page)).status, "ready");
+    await openTable(page);
     const overflow = await page.evaluate(() => document.documentElement.scrollWidth - document.documentElement.clientWidth);
     assert.ok(overflow <= 0, `case ${id}: the page overflows sideways by ${overflow} px`);
     const boxes = await page.$$eval("figure[data-kind] canvas", (cs) => cs.filter((c) => c.offsetParent).map((c) => c.getBoundingClientRect()).map((r) => [r.left, r.right, r.top]));
@@ -571,7 +619,7 @@ test("a tool the case leaves out is shown as left out, not downloaded, and not a
     assert.equal(checked, !everywhere.includes(id), `sim ${id}`);
   }
   assert.match(await page.getAttribute("#tool-list label.excluded", "title"), /left out of this case's comparison/);
-  assert.match(await page.textContent("#status"), /against NASA sims 04, 05 \(sim 02 left out, as CASES.md says\)$/);
+  assert.match(await page.textContent("#status"), /against NASA sims 04, 05 \(sim 02 left out, as CASES.md says\)(;|$)/);
   assert.match(await page.textContent("#exclusions"), /sim 02 left out of every channel: .*CASES\.md/);
   assert.deepEqual(errors, []);
   await page.close();

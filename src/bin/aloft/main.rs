@@ -24,6 +24,7 @@ use std::time::Instant;
 use std::path::Path;
 
 use aloft::check::{self, CaseDef, Report};
+use aloft::plot::PAGE_CHANNELS;
 use aloft::scenario::Scenario;
 use aloft::sim::Simulation;
 
@@ -361,6 +362,14 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
         sim.run()?;
         let grid = sim.recorder().time();
         let mut names = Vec::new();
+        // The compared channels in each file's first part (`.bin`); the others, if the case
+        // compares others, are in `.more.bin`.
+        let first: Vec<&String> = spec
+            .channels
+            .iter()
+            .filter(|c| PAGE_CHANNELS.contains(&c.as_str()))
+            .collect();
+        let has_more = first.len() < spec.channels.len();
         // A tool the case leaves out of every channel is not compared anywhere: the page need
         // not download it (its file stays in the vetted report, as `aloft verify` has it).
         let everywhere = |f: &str| {
@@ -375,10 +384,18 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
             let path = case_dir.join(file);
             // The same data in the exact binary form the page downloads (see check::binary).
             let tool = check::tool_from_file_name(id, file).unwrap_or_default();
-            let binary = check::ToolData::parse(&tool, file, &compact)?.to_binary();
-            let bin_path = path.with_extension("bin");
-            total += binary.len();
-            std::fs::write(&bin_path, binary).map_err(|e| format!("{}: {e}", bin_path.display()))?;
+            // In two parts: the channels the page draws first, which a first visit downloads,
+            // and the rest, which it downloads when the whole table is asked for.
+            let (first, more) = check::ToolData::parse(&tool, file, &compact)?.split(&PAGE_CHANNELS);
+            for (part, ext) in [(first, "bin"), (more, "more.bin")] {
+                if ext != "bin" && !has_more {
+                    continue;
+                }
+                let binary = part.to_binary();
+                let bin_path = path.with_extension(ext);
+                total += binary.len();
+                std::fs::write(&bin_path, binary).map_err(|e| format!("{}: {e}", bin_path.display()))?;
+            }
             std::fs::write(&path, compact).map_err(|e| format!("{}: {e}", path.display()))?;
             names.push(serde_json::Value::String(file.clone()));
         }
@@ -401,7 +418,10 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
         }
         index.insert(
             id.to_string(),
-            serde_json::json!({ "name": name, "folder": spec.folder, "files": names, "models": models, "data": vetted }),
+            serde_json::json!({
+                "name": name, "folder": spec.folder, "files": names, "models": models, "data": vetted,
+                "first": first, "more": has_more,
+            }),
         );
     }
     let path = out.join("index.json");
