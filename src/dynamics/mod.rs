@@ -273,9 +273,8 @@ impl Model {
             }
         } else {
             Geodetic {
-                lat: f64::NAN,
-                lon: f64::NAN,
                 alt: vertical.alt,
+                ..Geodetic::NAN
             }
         };
         let omega = shape.omega_vec();
@@ -559,15 +558,7 @@ impl Model {
         let all = needs & need::ALL == need::ALL;
         let e = self.evaluate(t, x, None, if all { need::ALL } else { self.vehicle.needs() });
         let shape = &self.planet.shape;
-        let g = if all {
-            e.fc.position
-        } else {
-            Geodetic {
-                lat: f64::NAN,
-                lon: f64::NAN,
-                alt: f64::NAN,
-            }
-        };
+        let g = if all { e.fc.position } else { Geodetic::NAN };
         let (v_ned, yaw, pitch, roll) = if all {
             let c_ned_from_eci = Ellipsoid::c_ecef_from_ned(g.lat, g.lon).transpose() * e.c_ecef_from_eci;
             let v_ned = c_ned_from_eci * e.v_rel_eci;
@@ -619,11 +610,7 @@ impl Model {
             DVec3::NAN
         };
 
-        let nan = Geodetic {
-            lat: f64::NAN,
-            lon: f64::NAN,
-            alt: f64::NAN,
-        };
+        let nan = Geodetic::NAN;
         let no_loads = crate::vehicle::Loads {
             force: DVec3::NAN,
             moment: DVec3::NAN,

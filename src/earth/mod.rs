@@ -47,6 +47,15 @@ pub struct LocalVertical {
     pub cos_lon: f64,
 }
 
+impl Geodetic {
+    /// Nothing known: what a recording leaves where a vehicle's run needs no position.
+    pub const NAN: Self = Self {
+        lat: f64::NAN,
+        lon: f64::NAN,
+        alt: f64::NAN,
+    };
+}
+
 impl LocalVertical {
     /// Nothing known: what the equations of motion leave when the vehicle needs none of it.
     pub const NAN: Self = Self {
