@@ -14,7 +14,10 @@ fn exercise(tool: &ToolData) {
     let (first, more) = tool.split(&aloft::plot::PAGE_CHANNELS);
     let mut whole = ToolData::from_binary("01", "first", &first.to_binary()).expect("a part reads");
     whole
-        .merge(ToolData::from_binary("01", "more", &more.to_binary()).expect("a part reads"), "parts")
+        .merge(
+            ToolData::from_binary("01", "more", &more.to_binary()).expect("a part reads"),
+            "parts",
+        )
         .expect("parts of one file merge");
     assert_eq!(whole.columns.len(), tool.columns.len());
     for c in &tool.columns {
