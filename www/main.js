@@ -240,7 +240,12 @@ function verdictText(id, report, edited) {
   const deferred = view.deferred().length;
   // A first visit verifies the channels drawn; the table verifies the rest.
   const which = deferred ? " drawn" : "";
-  const rest = deferred ? `; the verification table checks the other ${deferred}` : "";
+  // What `aloft verify` said of every channel when the page was built (data/index.json).
+  const built = index.cases[id]?.verified;
+  const said = built && built.status !== "no-data"
+    ? ` (aloft verify, when this page was built: ${built.status === "pass" ? "passes" : built.status === "fail" ? "FAILS" : built.status} on ${built.passing}/${built.total})`
+    : "";
+  const rest = deferred ? `; the verification table checks the other ${deferred} here${said}` : "";
   const leftOut = new Set(view.tools().filter((t) => t.excluded).map((t) => t.id));
   const compared = report.tools.filter((t) => !leftOut.has(t));
   const tools = `NASA sims ${compared.join(", ")}` +

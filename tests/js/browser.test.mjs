@@ -144,7 +144,13 @@ test("a first visit of every case downloads at most 0.5 MB and verifies the draw
       assert.deepEqual(rows, expected, `case ${id}: the drawn channels`);
       const rest = report.channels.length - expected.length;
       assert.equal(await page.evaluate(() => document.body.dataset.deferred), String(rest));
-      if (rest > 0) assert.match(text, new RegExp(`/${expected.length} drawn channels .*the verification table checks the other ${rest}$`));
+      if (rest > 0) {
+        // With what `aloft verify` says of the whole case, as the Node API says it.
+        const passing = report.channels.filter((c) => c.pass).length;
+        const verdict = report.status === "pass" ? "passes" : report.status === "fail" ? "FAILS" : report.status;
+        assert.ok(text.endsWith(`the verification table checks the other ${rest} here (aloft verify, when this page was built: ${verdict} on ${passing}/${report.channels.length + report.missing.length})`), `case ${id}: ${text}`);
+        assert.match(text, new RegExp(`/${expected.length} drawn channels `));
+      }
     }
     assert.deepEqual(errors, [], `case ${id}: console errors`);
     await page.close();

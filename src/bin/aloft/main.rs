@@ -354,12 +354,21 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
         let files = data::case_files(&dir, id, &spec.folder)?;
         // Only files that pass the case's digest check are copied; the page is told which
         // were missing or differed, and says so.
-        let (_, vetted) = check::vet(&spec, &files)?;
+        let (tools, vetted) = check::vet(&spec, &files)?;
         let case_dir = out.join(id);
         std::fs::create_dir_all(&case_dir).map_err(|e| format!("{}: {e}", case_dir.display()))?;
         let name = scenario.name.clone();
         let mut sim = Simulation::new(scenario)?;
         sim.run()?;
+        // What `aloft verify` says of the whole case, for the page to show beside its verdict
+        // on the channels a first visit downloads.
+        let twin = check::dispersed_run(sim.scenario())?;
+        let report = check::compare_case(&spec, &sim, &twin, &tools, vetted.clone());
+        let built = serde_json::json!({
+            "status": report.status,
+            "passing": report.channels.iter().filter(|c| c.pass).count(),
+            "total": report.channels.len() + report.missing.len(),
+        });
         let grid = sim.recorder().time();
         let mut names = Vec::new();
         // The compared channels in each file's first part (`.bin`); the others, if the case
@@ -420,7 +429,7 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
             id.to_string(),
             serde_json::json!({
                 "name": name, "folder": spec.folder, "files": names, "models": models, "data": vetted,
-                "first": first, "more": has_more,
+                "first": first, "more": has_more, "verified": built,
             }),
         );
     }
