@@ -97,7 +97,11 @@ async function fetchToolFile(id, name, complete) {
     return cached(`${stem}.csv`, () => fetchText(`data/${id}/${name}`)); // the whole file
   }
   if (!complete || !index.cases[id]?.more) return first;
-  return [first, await cached(`${stem}.more.bin`, () => fetchFile(`${stem}.more.bin`, "bytes"))];
+  try {
+    return [first, await cached(`${stem}.more.bin`, () => fetchFile(`${stem}.more.bin`, "bytes"))];
+  } catch {
+    return cached(`${stem}.csv`, () => fetchText(`data/${id}/${name}`)); // the whole file
+  }
 }
 
 async function loadIndex() {
@@ -233,30 +237,38 @@ function renderTools() {
   }
 }
 
+const verdictWord = (status) => (status === "pass" ? "passes" : status === "fail" ? "FAILS" : status);
+
 function verdictText(id, report, edited) {
   if (edited) return `Edited scenario, run on its own (no verification against NASA's data).`;
   if (!report || report.status === "no-data") return `Case ${id}: no NASA data, aloft only`;
   const passing = report.channels.filter((c) => c.pass).length;
-  const deferred = view.deferred().length;
-  // A first visit verifies the channels drawn; the table verifies the rest.
-  const which = deferred ? " drawn" : "";
-  // What `aloft verify` said of every channel when the page was built (data/index.json).
-  const built = index.cases[id]?.verified;
-  const said = built && built.status !== "no-data"
-    ? ` (aloft verify, when this page was built: ${built.status === "pass" ? "passes" : built.status === "fail" ? "FAILS" : built.status} on ${built.passing}/${built.total})`
-    : "";
-  const rest = deferred ? `; the verification table checks the other ${deferred} here${said}` : "";
   const leftOut = new Set(view.tools().filter((t) => t.excluded).map((t) => t.id));
   const compared = report.tools.filter((t) => !leftOut.has(t));
   const tools = `NASA sims ${compared.join(", ")}` +
     (leftOut.size ? ` (sim ${[...leftOut].join(", ")} left out, as CASES.md says)` : "");
   const total = report.channels.length + report.missing.length;
-  if (report.status === "incomplete") {
-    return `Case ${id} incomplete: ${passing}/${total}${which} channels pass against the ${tools} that loaded ` +
-      `(missing: ${report.data.missing.join(", ")})${rest}`;
-  }
   if (report.status === "data-mismatch") return `Case ${id}: NASA's files differ from the pinned ones; not verified`;
-  return `Case ${id} ${report.status === "pass" ? "passes" : "FAILS"} on ${passing}/${total}${which} channels against ${tools}${rest}`;
+  const deferred = view.deferred().length;
+  if (deferred) {
+    // A first visit verifies the channels drawn; the table verifies the rest. The verdict on
+    // every channel is what `aloft verify` said when the page was built (data/index.json).
+    const rest = `; the verification table checks the other ${deferred}`;
+    if (report.status === "incomplete") {
+      return `Case ${id} incomplete: ${passing}/${total} drawn channels pass against the ${tools} that loaded ` +
+        `(missing: ${report.data.missing.join(", ")})${rest}`;
+    }
+    const built = index.cases[id]?.verified;
+    const here = `${passing}/${total} drawn channels pass against ${tools} in your browser${rest}`;
+    return built && ["pass", "fail"].includes(built.status)
+      ? `Case ${id} ${verdictWord(built.status)} on ${built.passing}/${built.total} channels (aloft verify, when this page was built); ${here}`
+      : `Case ${id}: ${here}`;
+  }
+  if (report.status === "incomplete") {
+    return `Case ${id} incomplete: ${passing}/${total} channels pass against the ${tools} that loaded ` +
+      `(missing: ${report.data.missing.join(", ")})`;
+  }
+  return `Case ${id} ${verdictWord(report.status)} on ${passing}/${total} channels against ${tools}`;
 }
 
 // ---------------------------------------------------------------- figures
@@ -498,13 +510,13 @@ $("#download-csv").addEventListener("click", () => {
   if (view) save(`${fileStem()}.csv`, new Blob([view.csv()], { type: "text/csv" }));
 });
 // The table shows every compared channel: opening it completes a case shown from its first part.
+// (A case still loading completes itself at the end of its show() when the table is open.)
 $("#table-details").addEventListener("toggle", () => {
-  if ($("#table-details").open && view?.deferred().length && shown && !shown.edited) show(shown.id, null, true);
+  if ($("#table-details").open && !showing) completeView();
 });
 $("#download-report").addEventListener("click", async () => {
-  if (!view) return;
   // The report of every channel, not of the drawn ones only.
-  if (view.deferred().length && shown && !shown.edited && !(await show(shown.id, null, true))) return;
+  if (!(await completeView())) return;
   const report = view.report() ?? { scenario: shown?.edited, note: "an edited scenario is not verified" };
   save(`${fileStem()}-report.json`, new Blob([`${JSON.stringify(report, null, 2)}\n`], { type: "application/json" }));
 });
@@ -517,11 +529,33 @@ $("#zoom-reset").addEventListener("click", () => setWindow(0, Infinity));
  * channels the figures draw (`first` in data/index.json); the rest of NASA's data downloads,
  * and every channel is verified, with `complete` or once the verification table is open.
  */
-async function show(id, edited = null, complete = false) {
+let showing = null; // the show() in progress, if any
+
+function show(id, edited = null, complete = false) {
+  const p = showNow(id, edited, complete);
+  showing = p;
+  p.catch(() => {}).finally(() => {
+    if (showing === p) showing = null;
+  });
+  return p;
+}
+
+/** Verify the case on screen on every channel (downloading the rest of its data) if it is not. */
+async function completeView() {
+  for (let tries = 0; tries < 3; tries++) {
+    if (showing) await showing.catch(() => {});
+    if (!view || !shown || shown.edited || !view.deferred().length) return Boolean(view);
+    if (!showing) await show(shown.id, null, true);
+  }
+  return !view.deferred().length;
+}
+
+async function showNow(id, edited = null, complete = false) {
   const mine = ++generation;
   $("#message").hidden = true;
+  document.body.dataset.deferred = "";
   const entry = index.cases[id];
-  const whole = complete || $("#table-details").open || !entry?.more || !entry?.first;
+  const whole = complete || $("#table-details").open || !entry?.more || !entry?.first?.length || !entry?.files?.length;
   try {
     const [{ files, failed }, models] = edited
       ? [{ files: {}, failed: [] }, { ...(await loadModels(id)), ...uploads }]
@@ -582,6 +616,8 @@ async function show(id, edited = null, complete = false) {
     // "ready" only once the case is drawn.
     setStatus("ready", verdict);
     history.replaceState(null, "", edited ? `#case=${id}&scenario=${encodeScenario(edited)}` : `#case=${id}`);
+    // The table was opened while this case loaded its first part: complete it now.
+    if (!edited && view.deferred().length && $("#table-details").open) return showNow(id, null, true);
     return true;
   } catch (e) {
     if (mine !== generation) return false;

@@ -276,14 +276,17 @@ pub fn tool_files(v: &JsValue, id: &str) -> Result<Vec<(String, Vec<ToolFile>)>,
         }
         let at = format!("files['{name}']");
         let parts = if value.is_object() && is_array(&value, &at).map_err(|e| JsError::new(&e.to_string()))? {
-            let array: &js_sys::Array = value.unchecked_ref();
-            if array.length() == 0 || array.length() > 8 {
+            // The length through a catching `Reflect` call: a proxy's trap may throw.
+            let length = Reflect::get(&value, &"length".into())
+                .map_err(|e| JsError::new(&format!("{at} cannot be read: {}", thrown(&e))))?
+                .as_f64()
+                .unwrap_or(0.0);
+            if !(1.0..=8.0).contains(&length) {
                 return Err(JsError::new(&format!(
-                    "{at}: expected 1 to 8 parts of the file, got {}",
-                    array.length()
+                    "{at}: expected 1 to 8 parts of the file, got {length}"
                 )));
             }
-            (0..array.length())
+            (0..length as u32)
                 .map(|i| {
                     let part = Reflect::get_u32(&value, i)
                         .map_err(|e| JsError::new(&format!("{at}[{i}] cannot be read: {}", thrown(&e))))?;

@@ -185,6 +185,11 @@ impl CaseView {
         let mut compared = case.spec.clone();
         let mut deferred = Vec::new();
         if let Some(only) = &options.channels {
+            if only.is_empty() {
+                return Err(JsError::new(
+                    "CaseView: options.channels is empty: name the channels to verify, or leave it out to verify them all",
+                ));
+            }
             if let Some(c) = only.iter().find(|c| !case.spec.channels.contains(c)) {
                 return Err(JsError::new(&format!(
                     "CaseView: options.channels: '{c}' is not one of case {id}'s compared channels"
@@ -302,7 +307,8 @@ impl CaseView {
     }
 
     /// The verification report (status `no-data` without files; `null` for a scenario run on
-    /// its own).
+    /// its own). With `options.channels` it covers those channels only, and its status is
+    /// theirs: `deferred` names the channels it leaves out.
     #[wasm_bindgen(unchecked_return_type = "CaseReport | null")]
     pub fn report(&self) -> Result<JsValue, JsError> {
         match &self.report {

@@ -145,11 +145,16 @@ test("a first visit of every case downloads at most 0.5 MB and verifies the draw
       const rest = report.channels.length - expected.length;
       assert.equal(await page.evaluate(() => document.body.dataset.deferred), String(rest));
       if (rest > 0) {
-        // With what `aloft verify` says of the whole case, as the Node API says it.
+        // First what `aloft verify` says of the whole case (as the Node API says it), then the
+        // drawn channels verified in the browser.
         const passing = report.channels.filter((c) => c.pass).length;
-        const verdict = report.status === "pass" ? "passes" : report.status === "fail" ? "FAILS" : report.status;
-        assert.ok(text.endsWith(`the verification table checks the other ${rest} here (aloft verify, when this page was built: ${verdict} on ${passing}/${report.channels.length + report.missing.length})`), `case ${id}: ${text}`);
-        assert.match(text, new RegExp(`/${expected.length} drawn channels `));
+        const drawnPassing = expected.filter(([, pass]) => pass === "true").length;
+        const verdict = { pass: "passes", fail: "FAILS" }[report.status];
+        assert.ok(verdict, `case ${id}: status ${report.status}`);
+        const total = report.channels.length + report.missing.length;
+        assert.ok(text.startsWith(`Case ${id} ${verdict} on ${passing}/${total} channels (aloft verify, when this page was built); ` +
+          `${drawnPassing}/${expected.length} drawn channels pass against NASA sims `), `case ${id}: ${text}`);
+        assert.ok(text.endsWith(` in your browser; the verification table checks the other ${rest}`), `case ${id}: ${text}`);
       }
     }
     assert.deepEqual(errors, [], `case ${id}: console errors`);
@@ -625,7 +630,7 @@ test("a tool the case leaves out is shown as left out, not downloaded, and not a
     assert.equal(checked, !everywhere.includes(id), `sim ${id}`);
   }
   assert.match(await page.getAttribute("#tool-list label.excluded", "title"), /left out of this case's comparison/);
-  assert.match(await page.textContent("#status"), /against NASA sims 04, 05 \(sim 02 left out, as CASES.md says\)(;|$)/);
+  assert.match(await page.textContent("#status"), /against NASA sims 04, 05 \(sim 02 left out, as CASES.md says\)( in your browser;|$)/);
   assert.match(await page.textContent("#exclusions"), /sim 02 left out of every channel: .*CASES\.md/);
   assert.deepEqual(errors, []);
   await page.close();
@@ -649,5 +654,35 @@ test("while NASA's data downloads the status says so", async () => {
   assert.equal(status, "ready");
   assert.match(text, /^Case 06 (passes|FAILS)/);
   assert.deepEqual(errors, []);
+  await page.close();
+});
+
+test("the table opened while a case loads completes it, and a rest part that does not download falls back to the CSV", async () => {
+  const { page, errors } = await open();
+  const fetched = [];
+  page.on("request", (r) => fetched.push(r.url()));
+  await page.goto(`${base}#case=01`);
+  await settled(page);
+  let release;
+  const held = new Promise((r) => (release = r));
+  await page.route(/\/data\/06\/Atmos_06_sim_02\.bin/, async (route) => {
+    await held;
+    await route.continue();
+  });
+  await page.route(/\/data\/06\/Atmos_06_sim_04\.more\.bin/, (route) => route.fulfill({ status: 404, body: "not found" }));
+  await page.selectOption("#case", "06");
+  await page.waitForFunction(() => /^Downloading NASA's data for case 06/.test(document.querySelector("#status").textContent));
+  // Opened while the first part downloads: the case completes once that part is in.
+  await page.evaluate(() => (document.querySelector("#table-details").open = true));
+  release();
+  await page.waitForFunction(() => document.body.dataset.status === "ready" && document.body.dataset.deferred === "0", null, { timeout: 60_000 });
+  const report = verifyCase("06", caseFiles(dataDir(), "06"), caseModels(dataDir(), "06"));
+  const rows = await page.$$eval("#summary-table tbody tr", (r) => r.map((x) => [x.dataset.channel, x.dataset.pass]));
+  assert.deepEqual(rows, report.channels.map((c) => [c.name, String(c.pass)]), "every channel, as the Node API verifies it");
+  assert.match(await page.textContent("#status"), new RegExp(`^Case 06 ${report.status === "pass" ? "passes" : "FAILS"} on \\d+/${report.channels.length} channels against NASA sims 01, 02, 03, 04, 05, 06$`));
+  // sim04's rest did not download: its CSV stood in, so no tool is left out.
+  assert.ok(fetched.some((u) => /\/data\/06\/Atmos_06_sim_04\.csv/.test(u)), "sim04's CSV was fetched");
+  assert.equal(await page.isVisible("#notices"), false);
+  assert.deepEqual(errors.filter((e) => !/404/.test(e)), []);
   await page.close();
 });

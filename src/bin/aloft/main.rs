@@ -429,7 +429,7 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
             id.to_string(),
             serde_json::json!({
                 "name": name, "folder": spec.folder, "files": names, "models": models, "data": vetted,
-                "first": first, "more": has_more, "verified": built,
+                "first": first, "more": has_more && !names.is_empty(), "verified": built,
             }),
         );
     }
