@@ -610,6 +610,7 @@ async function showNow(id, edited = null, complete = false) {
     }
     // How many compared channels wait for the rest of the data (for whoever inspects the page).
     document.body.dataset.deferred = String(view.deferred().length);
+    $("#table-hint").hidden = view.deferred().length === 0;
     const verdict = verdictText(id, report, edited);
     $("#verdict").textContent = verdict;
     drawAll();

@@ -144,6 +144,7 @@ test("a first visit of every case downloads at most 0.5 MB and verifies the draw
       assert.deepEqual(rows, expected, `case ${id}: the drawn channels`);
       const rest = report.channels.length - expected.length;
       assert.equal(await page.evaluate(() => document.body.dataset.deferred), String(rest));
+      assert.equal(await page.isVisible("#table-hint"), rest > 0, `case ${id}: the table says opening it downloads the rest`);
       if (rest > 0) {
         // First what `aloft verify` says of the whole case (as the Node API says it), then the
         // drawn channels verified in the browser.
@@ -169,6 +170,7 @@ test("every defined case is drawn, with the verification the Node API computes",
   assert.equal((await settled(page)).status, "ready");
   // With the table open, every case is verified on every channel.
   await openTable(page);
+  assert.equal(await page.isVisible("#table-hint"), false, "a complete table does not offer to download the rest");
   const ids = await page.$$eval("#case option", (o) => o.map((x) => x.value));
   assert.deepEqual(ids, caseIds());
   for (const id of ids) {
