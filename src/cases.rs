@@ -31,13 +31,6 @@ pub const CASES: &[(&str, &str)] = &[
     ("16", include_str!("../check_cases/16.json")),
 ];
 
-/// Model files of our own that the case definitions use (relative references of the case
-/// files), compiled in with them.
-pub const MODELS: &[(&str, &str)] = &[(
-    "models/cross_track.dml",
-    include_str!("../check_cases/models/cross_track.dml"),
-)];
-
 /// Ids of every defined case, in order.
 #[must_use]
 pub fn ids() -> Vec<&'static str> {
@@ -79,66 +72,23 @@ pub(crate) fn in_case_file(id: &str, e: Error) -> Error {
     }
 }
 
-/// A resolver that serves the built-in [`MODELS`] before (`first`) or after the files of
-/// `other`.
-pub struct WithBuiltinModels<'a> {
-    other: &'a dyn Files,
-    first: bool,
-}
-
-impl<'a> WithBuiltinModels<'a> {
-    /// The built-in models win (for the built-in cases, which must not read a stray file).
-    #[must_use]
-    pub fn first(other: &'a dyn Files) -> Self {
-        Self { other, first: true }
-    }
-
-    /// `other`'s files win, the built-in models fill in (for a user's copy of a case).
-    #[must_use]
-    pub fn fallback(other: &'a dyn Files) -> Self {
-        Self { other, first: false }
-    }
-}
-
-impl Files for WithBuiltinModels<'_> {
-    fn read(&self, reference: &str) -> std::result::Result<String, String> {
-        let builtin = || {
-            MODELS
-                .iter()
-                .find(|(r, _)| *r == reference)
-                .map(|(_, t)| (*t).to_string())
-        };
-        if self.first {
-            if let Some(t) = builtin() {
-                return Ok(t);
-            }
-            return self.other.read(reference);
-        }
-        self.other.read(reference).or_else(|e| builtin().ok_or(e))
-    }
-}
-
 /// The validated scenario of a case; `files` provides NASA's DAVE-ML models it names
-/// (`nesc:All_models/...`, see [`model_references`]); the case files' own models
-/// ([`MODELS`]) are built in.
+/// (`nesc:All_models/...`, see [`model_references`]).
 ///
 /// # Errors
 /// [`Error::UnknownCase`], a model file that cannot be read, or a scenario error if the
 /// built-in file were malformed.
 pub fn scenario(id: &str, files: &dyn Files) -> Result<Scenario> {
-    Scenario::from_json(json(id)?, &WithBuiltinModels::first(files)).map_err(|e| in_case_file(id, e))
+    Scenario::from_json(json(id)?, files).map_err(|e| in_case_file(id, e))
 }
 
-/// The model files case `id` names that are not built in, for [`Files`] to provide.
+/// The model files case `id` names, for [`Files`] to provide.
 ///
 /// # Errors
 /// [`Error::UnknownCase`].
 pub fn model_references(id: &str) -> Result<Vec<String>> {
     let v = crate::scenario::parse_json(json(id)?).map_err(|e| in_case_file(id, e))?;
-    Ok(crate::scenario::model_references(&v)
-        .into_iter()
-        .filter(|r| !MODELS.iter().any(|(m, _)| m == r))
-        .collect())
+    Ok(crate::scenario::model_references(&v))
 }
 
 /// The prefix of references to NASA's data folder (the folder that holds `All_models/` and

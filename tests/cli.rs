@@ -399,28 +399,14 @@ fn at(column: &[(f64, f64)], t: f64) -> f64 {
 }
 
 #[test]
-fn the_readme_examples_trim_and_fly_a_dave_ml_glider_and_nasas_f16() {
-    // A DAVE-ML aircraft of one's own (examples/models/glider.dml, relative to the scenario).
-    let o = aloft(&["trim", "examples/scenarios/glider.json", "--json"]);
+fn the_readme_example_trims_and_flies_nasas_f16() {
+    // NASA's F-16, its files read from the data folder: the trim the README quotes.
+    let o = aloft(&["trim", "examples/scenarios/f16_throttle_step.json", "--json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let trim: serde_json::Value = serde_json::from_str(&stdout(&o)).unwrap();
     assert!(trim["residual"].as_f64().unwrap() < 1e-10, "{trim}");
-    let elevator = trim["values"]["elevatorDeflection"].as_f64().unwrap();
-    let o = aloft(&["run", "examples/scenarios/glider.json"]);
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
-    let text = stdout(&o);
-    let de = csv_column(&text, "elevatorDeflection_deg");
-    assert_eq!(at(&de, 19.9), elevator);
-    assert_eq!(
-        at(&de, 20.0),
-        elevator - 1.0,
-        "the event at 20 s raises the elevator by 1 deg"
-    );
-    // Trimmed: the pitch angle holds until the event; trailing edge up pitches the nose up.
-    let pitch = csv_column(&text, "eulerAngle_deg_Pitch");
-    assert!((at(&pitch, 19.9) - at(&pitch, 0.0)).abs() < 0.5, "{pitch:?}");
-    assert!(at(&pitch, 22.0) > at(&pitch, 20.0) + 1.0);
-
+    let pitch = trim["values"]["pitch_deg"].as_f64().unwrap();
+    assert!((pitch - 6.1164).abs() < 1e-4, "{trim}");
     // NASA's F-16, its files read from the data folder: trimmed level, then 20 % more throttle.
     let o = aloft(&["run", "examples/scenarios/f16_throttle_step.json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));

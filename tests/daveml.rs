@@ -106,24 +106,3 @@ fn nesc_the_check_cases_catch_a_one_digit_change_in_a_table() {
         "{nominal:?}"
     );
 }
-
-#[test]
-fn aloft_s_own_models_pass_their_check_data() {
-    // The check-cases' cross-track model and the README's example glider: files we wrote,
-    // held to the same standard as NASA's.
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
-    for rel in ["check_cases/models/cross_track.dml", "examples/models/glider.dml"] {
-        let m = read(&root.join(rel));
-        let results = m.check_data();
-        assert!(!results.is_empty(), "{rel} has static shots");
-        for r in results {
-            assert!(
-                r.failures.is_empty(),
-                "{rel} shot '{}': {:#?}",
-                r.name,
-                r.failures
-            );
-            assert!(r.compared > 0, "{rel} shot '{}' compares something", r.name);
-        }
-    }
-}

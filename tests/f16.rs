@@ -241,12 +241,11 @@ fn the_autopilot_cases_fly_their_steps() {
     );
     let roll = channel(&sim, "eulerAngle_deg_Roll");
     assert!(roll.iter().fold(0.0f64, |m, r| m.max(*r)) > 25.0);
-    // 13.4: the cross-track integrator (a vehicle state) carries the aircraft 2000 ft right of
-    // its original track, back on a 45 deg heading.
+    // 13.4: the cross-track integrator (a vehicle state, 2000 ft taken off it at 20 s) carries
+    // the aircraft 2000 ft right of its original track, back on a 45 deg heading.
     let sim = run("13p4");
     let y = channel(&sim, "lateralDeviationError_ft");
-    let offset = channel(&sim, "crossTrackOffsetCommand_ft");
-    let distance = y.last().unwrap() + offset.last().unwrap();
+    let distance = y.last().unwrap() + 2000.0;
     assert!(
         (distance - 2000.0).abs() < 50.0,
         "{distance} ft right of the original track"
@@ -255,9 +254,10 @@ fn the_autopilot_cases_fly_their_steps() {
 }
 
 #[test]
-fn vehicle_states_integrate_their_model_outputs_with_both_integrators() {
-    // The cross-track distance of case 13.4 is the time integral of crossTrackRate: check
-    // it against a trapezoidal integral of the recorded rate, with RK4 and with DOPRI5.
+fn vehicle_states_integrate_the_ground_velocity_right_of_a_course_with_both_integrators() {
+    // The lateral deviation of case 13.4 is the time integral of the ground velocity to the
+    // right of the 45 deg course, less the 2000 ft an event takes off at 20 s: check it
+    // against a trapezoidal integral of the recorded NED velocities, with RK4 and DOPRI5.
     for dopri in [false, true] {
         let mut scenario = support::scenario("13p4");
         scenario.duration = 30.0;
@@ -272,7 +272,16 @@ fn vehicle_states_integrate_their_model_outputs_with_both_integrators() {
         }
         let mut sim = Simulation::new(scenario).unwrap();
         sim.run().unwrap();
-        let rate = channel(&sim, "crossTrackRate_ft_s");
+        let (north, east) = (
+            channel(&sim, "feVelocity_ft_s_X"),
+            channel(&sim, "feVelocity_ft_s_Y"),
+        );
+        let course = 45f64.to_radians();
+        let rate: Vec<f64> = north
+            .iter()
+            .zip(east)
+            .map(|(n, e)| e * course.cos() - n * course.sin())
+            .collect();
         let t = channel(&sim, "time");
         let integral: f64 = t
             .windows(2)
@@ -282,10 +291,17 @@ fn vehicle_states_integrate_their_model_outputs_with_both_integrators() {
         let y = sim.state_vector()[aloft::dynamics::N_RIGID] / aloft::units::FT;
         // The trapezoid on 0.1 s samples of a smooth rate: error well below 0.1 ft.
         assert!(
-            (y - integral).abs() < 0.1,
-            "dopri {dopri}: state {y} ft vs integral {integral} ft"
+            (y + 2000.0 - integral).abs() < 0.1,
+            "dopri {dopri}: state {y} ft + 2000 ft vs integral {integral} ft"
         );
-        assert!(y > 500.0, "the side-step is under way by 30 s: {y}");
+        // The recorded channel is the state, in the autopilot input's feet (converted there, so
+        // to the last bits of the conversion).
+        let recorded = *channel(&sim, "lateralDeviationError_ft").last().unwrap();
+        assert!(
+            (recorded - y).abs() < 1e-9,
+            "recorded {recorded} ft, state {y} ft"
+        );
+        assert!(integral > 500.0, "the side-step is under way by 30 s: {integral}");
     }
 }
 

@@ -77,8 +77,7 @@ fn runs_allocate_nothing_but_the_recorders_growth() {
     // steps by name, external loads, the observation, and a stop condition on a model output.
     let mut v: serde_json::Value = serde_json::from_str(aloft::cases::json("13p2").unwrap()).unwrap();
     v["stop"] = serde_json::json!({"when": [{"channel": "powerLeverAngle_pct", "above": 99}]});
-    let files = aloft::cases::WithBuiltinModels::first(&models);
-    let scenario = aloft::scenario::Scenario::from_value(&v, &files).unwrap();
+    let scenario = aloft::scenario::Scenario::from_value(&v, &models).unwrap();
     let mut f16 = aloft::sim::Simulation::new(scenario).unwrap();
     f16.set_observation(&["elevatorDeflection_deg".into()]).unwrap();
     let obs = std::cell::RefCell::new(vec![0.0; f16.observation_len()]);

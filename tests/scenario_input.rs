@@ -201,6 +201,34 @@ fn model_inputs_take_the_same_spellings() {
     assert!(e.contains("'-5 lb': 'lb' (a force) cannot be converted"), "{e}");
     let reference = case("13p4");
     let mut v = reference.clone();
-    v["events"][1]["set"]["crossTrackOffsetCommand"] = "2000 feet".into();
+    v["events"][1]["add"]["lateralDeviationError"] = "-2000 feet".into();
     assert_eq!(events(&v), events(&reference));
+    // A vehicle state in an event takes the unit of the inputs it feeds, and says so.
+    v["events"][1]["add"]["lateralDeviationError"] = "-2000 s".into();
+    let e = parse(&v).unwrap_err();
+    assert!(e.contains("events[1].add.lateralDeviationError"), "{e}");
+}
+
+#[test]
+fn a_state_integrating_the_velocity_right_of_a_course_must_feed_lengths() {
+    let reference: Value = serde_json::from_str(aloft::cases::json("13p4").unwrap()).unwrap();
+    let mut v = reference.clone();
+    v["vehicle"]["states"][0]["derivative"]["ground_velocity_right_of"] = "45 kg".into();
+    let e = parse(&v).unwrap_err();
+    assert!(e.contains("states[0].derivative.ground_velocity_right_of"), "{e}");
+    let mut v = reference.clone();
+    v["vehicle"]["states"][0]["derivative"]["course"] = "45 deg".into();
+    let e = parse(&v).unwrap_err();
+    assert!(e.contains("course"), "{e}");
+    // Fed to an input that is not a length (the autopilot's course command, in degrees).
+    let mut v = reference;
+    v["vehicle"]["states"][0]["name"] = "trueBaseCourseCommand".into();
+    v["vehicle"]["inputs"]
+        .as_object_mut()
+        .unwrap()
+        .remove("trueBaseCourseCommand");
+    v["vehicle"]["inputs"]["lateralDeviationError"] = "0 ft".into();
+    v["events"][1] = serde_json::json!({ "at": "20 s", "add": { "lateralDeviationError": "-2000 ft" } });
+    let e = parse(&v).unwrap_err();
+    assert!(e.contains("a distance right of a course is a length"), "{e}");
 }

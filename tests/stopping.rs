@@ -140,8 +140,7 @@ fn a_condition_on_a_vehicle_signal_stops_the_f16() {
     v["events"] = json!([{ "at": "1 s", "add": { "pilotControl_throttle": 0.3 } }]);
     v["stop"] = json!({"when": [{"channel": "powerLeverAngle_pct", "above": 40}]});
     let nasa = support::models();
-    let files = aloft::cases::WithBuiltinModels::first(&nasa);
-    let mut s = Simulation::new(Scenario::from_value(&v, &files).unwrap()).unwrap();
+    let mut s = Simulation::new(Scenario::from_value(&v, &nasa).unwrap()).unwrap();
     s.run().unwrap();
     let stop = s.stop().unwrap();
     assert_eq!(stop.reason, StopReason::Condition(0));

@@ -6,52 +6,58 @@
 //
 //   node examples/node/batch_workers.mjs [--vehicles N] [--seconds S] [--workers W]
 //
-// The vehicles are the example glider (examples/models/glider.dml), each told to hold its own
-// airspeed (18 to 22 m/s) with its elevator, ten control updates a second. Uses the package
-// built into pkg/ (npm run build); from an installed package, import from "aloft" instead.
+// The vehicles are NASA's F-16 (its DAVE-ML files from the NASA data folder, as in
+// examples/scenarios/f16_throttle_step.json), all trimmed at 15 000 ft, each told to climb to
+// an altitude of its own (15 000 to 15 200 ft) with the loop of examples/node/f16.mjs, ten
+// control updates a second.
+//
+//   node examples/node/batch_workers.mjs [--vehicles N] [--seconds S] [--workers W] [--data DIR]
+//
+// Uses the package built into pkg/ (npm run build); from an installed package, import from
+// "aloft" instead.
 import { readFileSync } from "node:fs";
 import os from "node:os";
 import { Worker, isMainThread, parentPort, workerData } from "node:worker_threads";
 
-import { Batch, Simulation } from "../../pkg/index.js";
+import { Batch } from "../../pkg/index.js";
+import { dataDir, scenarioModels } from "./nasa.mjs";
 
-const here = (p) => new URL(p, import.meta.url);
+const FT = 0.3048;
 
-function gliderScenario(seconds) {
-  const scenario = JSON.parse(readFileSync(here("../scenarios/glider.json"), "utf8"));
+function f16Scenario(seconds, data) {
+  const scenario = JSON.parse(readFileSync(new URL("../scenarios/f16_throttle_step.json", import.meta.url), "utf8"));
   scenario.events = [];
   scenario.duration = `${seconds} s`;
-  return { scenario, files: { "../models/glider.dml": readFileSync(here("../models/glider.dml"), "utf8") } };
+  return { scenario, files: scenarioModels(scenario, { dir: dataDir(data) }) };
 }
 
 /**
  * Fly vehicles `first` to `first + count - 1` of `total` for `seconds`: their final
  * observations (one Float64Array, vehicle after vehicle) and the seconds the stepping took.
  */
-export function fly({ first, count, total, seconds }) {
-  const { scenario, files } = gliderScenario(seconds);
+export function fly({ first, count, total, seconds, data }) {
+  const { scenario, files } = f16Scenario(seconds, data);
   const batch = new Batch(scenario, files, count);
   const controlNames = batch.controlNames();
   const observationNames = batch.observationNames();
   const [nc, no] = [controlNames.length, observationNames.length];
-  const elevator = controlNames.indexOf("elevatorDeflection");
-  const [v, pitch, q] = ["airspeed_m_s", "pitch_rad", "q_rad_s"].map((n) => observationNames.indexOf(n));
+  const [stick, throttle] = ["pilotControl_long", "pilotControl_throttle"].map((n) => controlNames.indexOf(n));
+  const [h, vDown, v] = ["altitude_m", "v_down_m_s", "airspeed_m_s"].map((n) => observationNames.indexOf(n));
   const controls = new Float64Array(count * nc);
   const observations = new Float64Array(count * no);
   batch.observe(observations);
-  const trimPitch = observations[pitch]; // every vehicle starts in the trimmed glide
-  const trimmed = new Simulation(scenario, files);
-  const trimElevator = trimmed.trimResult.values.elevatorDeflection; // deg
-  trimmed.free();
+  const trimSpeed = observations[v]; // every vehicle starts in the same trimmed flight
+  const clamp = (x, lo, hi) => Math.min(hi, Math.max(lo, x));
   const stepsPerControl = 10; // 0.1 s at the scenario's 0.01 s
   const updates = Math.round(seconds * 10);
   const start = performance.now();
   for (let k = 0; k < updates; k++) {
     for (let i = 0; i < count; i++) {
       const o = i * no;
-      const target = 18 + (4 * (first + i)) / total;
-      const pitchError = observations[o + pitch] - trimPitch - 0.04 * (observations[o + v] - target);
-      controls[i * nc + elevator] = trimElevator + 20 * pitchError + 5 * observations[o + q];
+      const target = 15_000 + (200 * (first + i)) / total; // ft
+      const climb = -observations[o + vDown] / FT;
+      controls[i * nc + stick] = clamp(0.0002 * (target - observations[o + h] / FT) - 0.004 * climb, -0.05, 0.05);
+      controls[i * nc + throttle] = clamp(0.1 * (trimSpeed - observations[o + v]), -0.1, 0.8);
     }
     batch.setControls(controls);
     for (let s = 0; s < stepsPerControl; s++) batch.step();
@@ -67,16 +73,17 @@ if (!isMainThread) {
 } else {
   const args = process.argv.slice(2);
   const option = (name, fallback) => (args.includes(name) ? Number(args[args.indexOf(name) + 1]) : fallback);
-  const total = option("--vehicles", 2000);
+  const total = option("--vehicles", 200);
+  const data = args.includes("--data") ? args[args.indexOf("--data") + 1] : undefined;
   const seconds = option("--seconds", 10);
   const workers = option("--workers", os.availableParallelism());
 
-  const one = fly({ first: 0, count: total, total, seconds });
-  console.log(`1 thread:   ${total} gliders for ${seconds} s in ${one.elapsed.toFixed(3)} s, ${Math.round(one.steps / one.elapsed)} vehicle-steps/s`);
+  const one = fly({ first: 0, count: total, total, seconds, data });
+  console.log(`1 thread:   ${total} F-16s for ${seconds} s in ${one.elapsed.toFixed(3)} s, ${Math.round(one.steps / one.elapsed)} vehicle-steps/s`);
 
   const shares = Array.from({ length: workers }, (_, w) => {
     const first = Math.floor((w * total) / workers);
-    return { first, count: Math.floor(((w + 1) * total) / workers) - first, total, seconds };
+    return { first, count: Math.floor(((w + 1) * total) / workers) - first, total, seconds, data };
   });
   const start = performance.now();
   const results = await Promise.all(
@@ -93,7 +100,7 @@ if (!isMainThread) {
   const stepping = Math.max(...results.map((r) => r.elapsed));
   const steps = results.reduce((n, r) => n + r.steps, 0);
   console.log(
-    `${workers} threads:  ${total} gliders for ${seconds} s in ${stepping.toFixed(3)} s of stepping ` +
+    `${workers} threads:  ${total} F-16s for ${seconds} s in ${stepping.toFixed(3)} s of stepping ` +
       `(${wall.toFixed(3)} s with the workers' start-up), ${Math.round(steps / stepping)} vehicle-steps/s`,
   );
   const joined = new Float64Array(total * one.observationLength);

@@ -1,14 +1,15 @@
 // A gym-style environment on aloft, to copy into a reinforcement-learning project:
 // reset() / step(action) / observation / reward, deterministic for a seed, and fast.
 //
-// The task: the example glider (examples/models/glider.dml, a DAVE-ML file of our own, so no
-// NASA data is needed) starts at 1000 m near its trimmed glide with a random airspeed and
-// pitch error, and must fly at the target airspeed with its elevator. An action is the
-// elevator deflection from trim (deg, trailing edge down positive, clipped to ±10), held for
-// 0.1 s (ten RK4 steps of 0.01 s). An episode lasts 30 s, or ends when the glider stops (the
-// ground, a state that is not finite).
+// The task: NASA's F-16 (its DAVE-ML files from the NASA data folder, as in
+// examples/scenarios/f16_throttle_step.json, stability augmentation and autopilot off)
+// starts in level flight at 15 000 ft, trimmed, but up to 100 ft above or below its target
+// altitude, and must reach and hold the target with its stick. An action is the longitudinal
+// stick from trim (a fraction of full travel, aft positive, clipped to ±0.05), held for 0.1 s
+// (ten RK4 steps of 0.01 s); the throttle stays at trim. An episode lasts 30 s, or ends when
+// the flight stops (a state that is not finite).
 //
-//   node examples/node/gym.mjs [--episodes N] [--seed S]
+//   node examples/node/gym.mjs [--episodes N] [--seed S] [--data DIR]
 //
 // It runs a hand-written PD controller, the trim (no action) and a random policy for N
 // episodes each (same seeds), and prints their mean returns and the measured speed in agent
@@ -17,6 +18,9 @@
 import { readFileSync } from "node:fs";
 
 import { Simulation } from "../../pkg/index.js";
+import { dataDir, scenarioModels } from "./nasa.mjs";
+
+const FT = 0.3048;
 
 /** A seeded uniform random number generator on [0, 1) (mulberry32). */
 function random(seed) {
@@ -30,58 +34,54 @@ function random(seed) {
   };
 }
 
-export class GliderSpeedEnv {
+export class F16AltitudeEnv {
   /** What `reset()` and `step()` return, in this order. */
-  static observationNames = ["airspeed_error_m_s", "pitch_from_trim_rad", "pitch_rate_rad_s", "alpha_rad", "elevator_from_trim_deg"];
+  static observationNames = ["altitude_error_ft", "climb_rate_ft_s", "pitch_from_trim_rad", "pitch_rate_rad_s", "stick_from_trim"];
 
-  constructor({ targetSpeed = 20, seed = 1, episodeSeconds = 30, stepsPerAction = 10 } = {}) {
-    const here = (p) => new URL(p, import.meta.url);
-    const scenario = JSON.parse(readFileSync(here("../scenarios/glider.json"), "utf8"));
-    const files = { "../models/glider.dml": readFileSync(here("../models/glider.dml"), "utf8") };
+  constructor({ targetAltitudeFt = 15_000, seed = 1, episodeSeconds = 30, stepsPerAction = 10, data } = {}) {
+    const scenario = JSON.parse(readFileSync(new URL("../scenarios/f16_throttle_step.json", import.meta.url), "utf8"));
+    const files = scenarioModels(scenario, { dir: dataDir(data) });
     scenario.events = [];
     scenario.duration = `${episodeSeconds} s`;
     scenario.record = "off"; // an environment reads observations, it needs no time histories
-    // Trim once for the equilibrium glide; episodes start near it, untrimmed.
+    // Trim once for level flight; episodes start from that trim at other altitudes, untrimmed.
     const trimmed = new Simulation(scenario, files);
-    this.trimPitchDeg = trimmed.trimResult.values.pitch_deg;
-    this.trimElevatorDeg = trimmed.trimResult.values.elevatorDeflection;
+    const values = trimmed.trimResult.values;
     trimmed.free();
     delete scenario.trim;
+    scenario.initial.attitude.pitch = `${values.pitch_deg} deg`;
+    scenario.vehicle.inputs.trimmedPilotControl_throttle = values.trimmedPilotControl_throttle;
+    scenario.vehicle.inputs.trimmedPilotControl_long = values.trimmedPilotControl_long;
+    this.trimPitchRad = (values.pitch_deg * Math.PI) / 180;
     this.initial = scenario.initial;
     this.sim = new Simulation(scenario, files);
-    this.targetSpeed = targetSpeed;
+    this.target = targetAltitudeFt;
     this.stepsPerAction = stepsPerAction;
     this.random = random(seed);
     this.raw = new Float64Array(this.sim.observationNames().length);
     const at = (name) => this.sim.observationNames().indexOf(name);
-    this.index = { v: at("airspeed_m_s"), pitch: at("pitch_rad"), q: at("q_rad_s"), alpha: at("alpha_rad") };
-    this.observation = new Float64Array(GliderSpeedEnv.observationNames.length);
+    this.index = { h: at("altitude_m"), vDown: at("v_down_m_s"), pitch: at("pitch_rad"), q: at("q_rad_s") };
+    this.observation = new Float64Array(F16AltitudeEnv.observationNames.length);
     this.action = 0;
   }
 
-  /** Start an episode: a random airspeed (±3 m/s) and pitch (±3 deg) about the trimmed glide. */
+  /** Start an episode: level and trimmed, at a random altitude within 100 ft of the target. */
   reset() {
-    const speed = 20 + 6 * (this.random() - 0.5);
-    const pitch = this.trimPitchDeg + 6 * (this.random() - 0.5);
-    const gamma = Math.atan2(1.65, 20); // the trimmed glide's descent angle
-    this.sim.resetTo({
-      ...this.initial,
-      velocity_ned: ["0 m/s", `${speed * Math.cos(gamma)} m/s`, `${speed * Math.sin(gamma)} m/s`],
-      attitude: { yaw: "90 deg", pitch: `${pitch} deg`, roll: "0 deg" },
-    });
+    const altitude = this.target + 200 * (this.random() - 0.5);
+    this.sim.resetTo({ ...this.initial, altitude: `${altitude} ft` });
     this.action = 0;
-    this.sim.setInput("elevatorDeflection", this.trimElevatorDeg);
+    this.sim.setInput("pilotControl_long", 0);
     return this.#observe();
   }
 
-  /** Hold `action` (elevator from trim, deg) for one agent step. */
+  /** Hold `action` (stick from trim, fraction of travel) for one agent step. */
   step(action) {
-    this.action = Math.max(-10, Math.min(10, Number.isFinite(action) ? action : 0));
-    this.sim.setInput("elevatorDeflection", this.trimElevatorDeg + this.action);
-    this.sim.step(this.stepsPerAction); // ends early, without error, if the glider stops
+    this.action = Math.max(-0.05, Math.min(0.05, Number.isFinite(action) ? action : 0));
+    this.sim.setInput("pilotControl_long", this.action);
+    this.sim.step(this.stepsPerAction); // ends early, without error, if the flight stops
     const observation = this.#observe();
-    const error = observation[0];
-    const reward = -(error * error) - 0.01 * this.action * this.action;
+    const error = observation[0] / 100;
+    const reward = -(error * error) - 100 * this.action * this.action;
     const terminated = this.sim.stopReason !== undefined;
     const truncated = !terminated && this.sim.time >= this.sim.duration - 1e-9;
     return { observation, reward, terminated, truncated };
@@ -90,10 +90,10 @@ export class GliderSpeedEnv {
   #observe() {
     this.sim.observe(this.raw);
     const o = this.observation;
-    o[0] = this.raw[this.index.v] - this.targetSpeed;
-    o[1] = this.raw[this.index.pitch] - (this.trimPitchDeg * Math.PI) / 180;
-    o[2] = this.raw[this.index.q];
-    o[3] = this.raw[this.index.alpha];
+    o[0] = this.raw[this.index.h] / FT - this.target;
+    o[1] = -this.raw[this.index.vDown] / FT;
+    o[2] = this.raw[this.index.pitch] - this.trimPitchRad;
+    o[3] = this.raw[this.index.q];
     o[4] = this.action;
     return o;
   }
@@ -120,18 +120,18 @@ export function evaluate(env, policy, episodes) {
   return { meanReturn: total / episodes, agentSteps, simSteps: agentSteps * env.stepsPerAction };
 }
 
-// A hand-written baseline: hold a pitch attitude 0.04 rad per m/s of excess airspeed above
-// trim (nose up to slow down), 20 deg of elevator per radian of pitch error, damped by the
-// pitch rate.
-export const pd = (o) => 20 * (o[1] - 0.04 * o[0]) + 5 * o[2];
+// A hand-written baseline (the loop of examples/node/f16.mjs): aft stick for an altitude
+// below the target, damped by the climb rate.
+export const pd = (o) => -0.0002 * o[0] - 0.004 * o[1];
 
 if (import.meta.url === `file://${process.argv[1]}`) {
   const args = process.argv.slice(2);
   const option = (name, fallback) => (args.includes(name) ? Number(args[args.indexOf(name) + 1]) : fallback);
   const episodes = option("--episodes", 20);
   const seed = option("--seed", 1);
-  for (const [name, makePolicy] of [["PD controller", () => pd], ["trim only", () => () => 0], ["random policy", () => { const r = random(seed + 1); return () => 20 * (r() - 0.5); }]]) {
-    const env = new GliderSpeedEnv({ seed });
+  const data = args.includes("--data") ? args[args.indexOf("--data") + 1] : undefined;
+  for (const [name, makePolicy] of [["PD controller", () => pd], ["trim only", () => () => 0], ["random policy", () => { const r = random(seed + 1); return () => 0.1 * (r() - 0.5); }]]) {
+    const env = new F16AltitudeEnv({ seed, data });
     const start = performance.now();
     const r = evaluate(env, makePolicy(), episodes);
     const seconds = (performance.now() - start) / 1000;

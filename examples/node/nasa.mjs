@@ -40,8 +40,8 @@ export function caseFiles(dir, id) {
 /**
  * `{ reference: text }` of the DAVE-ML files a scenario's vehicle names
  * (`vehicle.models[*].dml`): `nesc:...` references from NASA's data folder `dir`, others
- * relative to `base` (the scenario file's folder). References neither can provide (the
- * check-cases' own built-in models) are left to aloft.
+ * relative to `base` (the scenario file's folder). A reference neither provides is left
+ * out, and aloft says which file it cannot read.
  */
 export function scenarioModels(scenario, { dir, base = "." } = {}) {
   const files = {};

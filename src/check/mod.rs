@@ -58,8 +58,7 @@ pub fn case_ids() -> Vec<&'static str> {
 /// [`crate::Error::UnknownCase`] for an id without a definition; a model file that cannot
 /// be read.
 pub fn case(id: &str, models: &dyn Files) -> Result<CaseDef> {
-    let files = crate::cases::WithBuiltinModels::first(models);
-    CaseDef::from_json(crate::cases::json(id)?, &files).map_err(|e| crate::cases::in_case_file(id, e))
+    CaseDef::from_json(crate::cases::json(id)?, models).map_err(|e| crate::cases::in_case_file(id, e))
 }
 
 /// How case `id` is compared with NASA's data, read without building its scenario (no model

@@ -45,7 +45,7 @@ use crate::trim::{TrimSpec, TrimVariable};
 use crate::units::{show, Dimension as D};
 use crate::vehicle::assembly::Value as VehicleValue;
 use crate::vehicle::{
-    Coefficients, ConstantAero, MassProperties, ModelSpec, StateSpec, Vehicle, VehicleSpec,
+    Coefficients, ConstantAero, MassProperties, ModelSpec, StateRate, StateSpec, Vehicle, VehicleSpec,
 };
 use crate::wind::Wind;
 pub use reader::parse_json;
@@ -122,7 +122,7 @@ pub fn model_references(v: &Value) -> Vec<String> {
         .unwrap_or_default()
 }
 
-/// A change of vehicle inputs at a given time.
+/// A change of vehicle inputs, or of the vehicle's own states, at a given time.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Event {
     /// When, s.
@@ -131,6 +131,10 @@ pub struct Event {
     pub set: Vec<(usize, f64)>,
     /// Inputs changed by an amount: index and the amount, in the input's unit.
     pub add: Vec<(usize, f64)>,
+    /// Vehicle states set: index into the vehicle's states and value, SI.
+    pub set_state: Vec<(usize, f64)>,
+    /// Vehicle states changed by an amount: index and the amount, SI.
+    pub add_state: Vec<(usize, f64)>,
 }
 
 /// How to integrate.
@@ -598,15 +602,23 @@ fn parse_events(
             }
         }
         let mut lists = [Vec::new(), Vec::new()];
-        for (key, list) in ["set", "add"].into_iter().zip(&mut lists) {
+        let mut state_lists = [Vec::new(), Vec::new()];
+        for ((key, list), state_list) in ["set", "add"].into_iter().zip(&mut lists).zip(&mut state_lists) {
             let Some(so) = eo.opt_obj(key)? else { continue };
             for (name, value) in so.entries() {
                 let path = so.path(name);
-                let n = input_of(vehicle, name, &path)?;
                 if key == "add" && matches!(value, Value::String(s) if s.trim_start().starts_with('+')) {
                     return Err(Error::scenario(&path, "write the amount without a '+' sign"));
                 }
                 let value = parse_value(value, &path)?;
+                // A vehicle state (an integrator the scenario declares), in SI; else an input.
+                if let (None, Some((k, units))) = (vehicle.input_index(name), vehicle.state(name)) {
+                    let x = crate::vehicle::assembly::value_in(&value, units)
+                        .map_err(|e| Error::scenario(&path, e))?;
+                    state_list.push((k, x * vehicle.state_units()[k]));
+                    continue;
+                }
+                let n = input_of(vehicle, name, &path)?;
                 let x = crate::vehicle::assembly::value_in(&value, &vehicle.inputs()[n].units)
                     .map_err(|e| Error::scenario(&path, e))?;
                 list.push((n, x));
@@ -614,11 +626,21 @@ fn parse_events(
             so.finish(&[])?;
         }
         let [set, add] = lists;
-        if set.is_empty() && add.is_empty() {
-            return Err(eo.err("set", "an event sets or adds to at least one input"));
+        let [set_state, add_state] = state_lists;
+        if set.is_empty() && add.is_empty() && set_state.is_empty() && add_state.is_empty() {
+            return Err(eo.err(
+                "set",
+                "an event sets or adds to at least one input or vehicle state",
+            ));
         }
         eo.finish(&["at", "set", "add"])?;
-        events.push(Event { at, set, add });
+        events.push(Event {
+            at,
+            set,
+            add,
+            set_state,
+            add_state,
+        });
     }
     Ok(events)
 }
@@ -851,7 +873,15 @@ fn parse_vehicle(o: Obj, files: &dyn Files) -> Result<Vehicle> {
         for (i, st) in arr.iter().enumerate() {
             let so = Obj::new(st, &format!("{}[{i}]", o.path("states")))?;
             let name = so.string("name")?.to_string();
-            let derivative = so.string("derivative")?.to_string();
+            let derivative = match so.get("derivative") {
+                Some(Value::Object(_)) => {
+                    let d = so.obj("derivative")?;
+                    let course = d.quantity("ground_velocity_right_of", D::Angle)?;
+                    d.finish(&["ground_velocity_right_of"])?;
+                    StateRate::RightOfCourse(course)
+                }
+                _ => StateRate::Output(so.string("derivative")?.to_string()),
+            };
             let initial = match so.get("initial") {
                 None => VehicleValue::Number(0.0),
                 Some(v) => parse_value(v, &so.path("initial"))?,

@@ -287,7 +287,10 @@ impl Simulation {
             apply_event(&mut self.model.vehicle, &self.scenario.events[self.next_event])?;
             self.next_event += 1;
         }
-        let x = self.model.initial_state(&initial);
+        let mut x = self.model.initial_state(&initial);
+        for e in &self.scenario.events[..self.next_event] {
+            apply_state_event(&mut x[N_RIGID..], e);
+        }
         if !x.iter().all(|v| v.is_finite()) {
             return Err(Error::Simulation(
                 "the initial state is not finite: check initial (position, velocity, attitude, body_rate) and the planet"
@@ -766,6 +769,7 @@ impl Simulation {
                 break;
             }
             apply_event(&mut self.model.vehicle, e)?;
+            apply_state_event(&mut self.x[N_RIGID..], e);
             self.next_event += 1;
             applied = true;
         }
@@ -1217,6 +1221,17 @@ fn compile_probes(scenario: &Scenario, model: &Model) -> Vec<Probe> {
         }
     }
     probes
+}
+
+/// Set and change the vehicle states an event names (`states`: the vehicle's part of the
+/// state vector, SI).
+fn apply_state_event(states: &mut [f64], e: &crate::scenario::Event) {
+    for &(k, value) in &e.set_state {
+        states[k] = value;
+    }
+    for &(k, amount) in &e.add_state {
+        states[k] += amount;
+    }
 }
 
 /// Set and change the inputs an event names.

@@ -34,14 +34,25 @@ pub enum Value {
     Quantity(String),
 }
 
+/// What a vehicle state integrates.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StateRate {
+    /// The model output of this name.
+    Output(String),
+    /// The horizontal velocity relative to the planet to the right of a true course (rad,
+    /// from north): the rate of the distance right of a ground track of that course,
+    /// `V_E cos χ − V_N sin χ` (the cross-track distance of NESC case 13.4).
+    RightOfCourse(f64),
+}
+
 /// An integrator the vehicle carries as extra simulation states: `name` is fed to the model
-/// inputs of that name, and integrates the model output `derivative`.
+/// inputs of that name, and integrates `derivative`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct StateSpec {
     /// Name of the state (the model inputs it feeds have this name).
     pub name: String,
-    /// Name of the model output that is its time derivative.
-    pub derivative: String,
+    /// What the state integrates.
+    pub derivative: StateRate,
     /// Initial value.
     pub initial: Value,
 }
@@ -110,9 +121,18 @@ struct Instance {
     dynamic: bool,
 }
 
+/// The time derivative of a state, as [`Vehicle::evaluate`] computes it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Rate {
+    /// A model output (scaled to SI per second).
+    Output(Sink),
+    /// [`StateRate::RightOfCourse`], by the sine and cosine of the course.
+    RightOfCourse { sin: f64, cos: f64 },
+}
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 struct StateDef {
-    derivative: Sink,
+    derivative: Rate,
     /// SI value of one unit of the state.
     unit: f64,
     initial: f64,
@@ -276,6 +296,8 @@ pub struct Vehicle {
     input_values: Vec<f64>,
     states: Vec<StateDef>,
     state_names: Vec<String>,
+    /// The unit of each state, as the model inputs it feeds declare it.
+    state_unit_names: Vec<String>,
     aero: Option<ConstantAero>,
     sinks: Sinks,
     fixed_mass: Option<MassProperties>,
@@ -598,6 +620,7 @@ impl Vehicle {
         }
         // States.
         let mut states = Vec::new();
+        let mut state_unit_names = Vec::new();
         for (s, st) in spec.states.iter().enumerate() {
             let here = format!("{path}.states[{s}]");
             let (units, unit) = state_units[s].clone().ok_or_else(|| {
@@ -609,40 +632,61 @@ impl Vehicle {
                     ),
                 )
             })?;
-            let derivative = instances
-                .iter()
-                .enumerate()
-                .find_map(|(m, inst)| {
-                    inst.model
-                        .variables()
+            let derivative = match &st.derivative {
+                StateRate::Output(name) => {
+                    let (m, o) = instances
                         .iter()
-                        .position(|o| o.is_output && same(&o.name, &st.derivative))
-                        .map(|o| (m, o))
-                })
-                .ok_or_else(|| {
-                    Error::scenario(
-                        format!("{here}.derivative"),
-                        format!("no model has an output called '{}'", st.derivative),
+                        .enumerate()
+                        .find_map(|(m, inst)| {
+                            inst.model
+                                .variables()
+                                .iter()
+                                .position(|o| o.is_output && same(&o.name, name))
+                                .map(|o| (m, o))
+                        })
+                        .ok_or_else(|| {
+                            Error::scenario(
+                                format!("{here}.derivative"),
+                                format!("no model has an output called '{name}'"),
+                            )
+                        })?;
+                    let du = unit_as(
+                        &instances[m].model,
+                        o,
+                        unit.dim.per_time(),
+                        &format!("the derivative of the state {}", st.name),
                     )
-                })?;
-            let (m, o) = derivative;
-            let want = unit.dim.per_time();
-            let du = unit_as(
-                &instances[m].model,
-                o,
-                want,
-                &format!("the derivative of the state {}", st.name),
-            )
-            .map_err(|e| Error::scenario(format!("{here}.derivative"), e.to_string()))?;
+                    .map_err(|e| Error::scenario(format!("{here}.derivative"), e.to_string()))?;
+                    Rate::Output(Sink {
+                        model: m,
+                        var: o,
+                        scale: du.factor,
+                    })
+                }
+                StateRate::RightOfCourse(course) => {
+                    if unit.dim != Dim::LENGTH {
+                        return Err(Error::scenario(
+                            format!("{here}.derivative"),
+                            format!(
+                                "a distance right of a course is a length, but the inputs the state feeds are in '{units}'"
+                            ),
+                        ));
+                    }
+                    // The Earth-relative NED velocity is computed for vehicles that read the
+                    // attitude.
+                    needs_attitude = true;
+                    Rate::RightOfCourse {
+                        sin: f::sin(*course),
+                        cos: f::cos(*course),
+                    }
+                }
+            };
+            state_unit_names.push(units.clone());
             let initial = value_in(&st.initial, &units)
                 .map_err(|e| Error::scenario(format!("{here}.initial"), e))?
                 * unit.factor;
             states.push(StateDef {
-                derivative: Sink {
-                    model: m,
-                    var: o,
-                    scale: du.factor,
-                },
+                derivative,
                 unit: unit.factor,
                 initial,
             });
@@ -728,6 +772,27 @@ impl Vehicle {
                 }
             }
         }
+        // Each state, as the first model input it feeds reads it (in that input's unit).
+        for st in &spec.states {
+            let fed = instances.iter().enumerate().find_map(|(m, inst)| {
+                inst.model
+                    .variables()
+                    .iter()
+                    .position(|v| v.is_input() && same(&v.name, &st.name))
+                    .map(|k| (m, k))
+            });
+            if let Some((m, k)) = fed {
+                let v = &instances[m].model.variables()[k];
+                let channel = channel_name(&st.name, &v.units);
+                if !signals.iter().any(|s| s.channel == channel) {
+                    signals.push(RecordedSignal {
+                        channel,
+                        units: v.units.clone(),
+                        source: SignalSource::Var { model: m, var: k },
+                    });
+                }
+            }
+        }
         let mut vehicle = Self {
             name: spec.name.clone(),
             instances,
@@ -735,6 +800,7 @@ impl Vehicle {
             input_values,
             states,
             state_names: spec.states.iter().map(|s| s.name.clone()).collect(),
+            state_unit_names,
             aero: spec.aero,
             sinks,
             fixed_mass: spec.mass,
@@ -931,7 +997,10 @@ impl Vehicle {
             ),
         };
         for (d, st) in dstates.iter_mut().zip(&self.states) {
-            *d = self.instances[st.derivative.model].values[st.derivative.var] * st.derivative.scale;
+            *d = match st.derivative {
+                Rate::Output(o) => self.instances[o.model].values[o.var] * o.scale,
+                Rate::RightOfCourse { sin, cos } => fc.v_ned.y * cos - fc.v_ned.x * sin,
+            };
         }
         VehicleLoads { aero, thrust }
     }
@@ -970,6 +1039,14 @@ impl Vehicle {
     #[must_use]
     pub fn initial_states(&self) -> Vec<f64> {
         self.states.iter().map(|s| s.initial).collect()
+    }
+
+    /// The index of the state called `name`, and its unit as the model inputs it feeds
+    /// declare it.
+    #[must_use]
+    pub fn state(&self, name: &str) -> Option<(usize, &str)> {
+        let k = self.state_names.iter().position(|n| n == name)?;
+        Some((k, self.state_unit_names[k].as_str()))
     }
 
     /// SI value of one unit of each state (the unit of the model input it feeds).

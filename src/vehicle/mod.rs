@@ -23,24 +23,27 @@
 //! Vehicles without DAVE-ML files can be described with explicit mass properties and
 //! constant coefficients ([`ConstantAero`]).
 //!
-//! The README's example glider (`examples/models/glider.dml`), trimmed and flown; the
-//! scenario names its model relative to itself, and a closure serves the files:
+//! NASA's F-16 from its DAVE-ML files (the README's example), trimmed and flown; a closure
+//! serves the files, `nesc:` references from NASA's data folder:
 //!
 //! ```
 //! # #[cfg(not(target_arch = "wasm32"))] { // reads files (under wasm-pack test there are none)
 //! use aloft::sim::Simulation;
-//! let dir = std::path::Path::new("examples/scenarios");
-//! let files = |reference: &str| std::fs::read_to_string(dir.join(reference)).map_err(|e| e.to_string());
-//! let text = std::fs::read_to_string(dir.join("glider.json")).unwrap();
+//! let nesc = std::env::var("ALOFT_NESC_DATA").unwrap_or_else(|_| "../shared/nesc".into());
+//! let files = |reference: &str| {
+//!     let path = std::path::Path::new(&nesc).join(reference.trim_start_matches("nesc:"));
+//!     std::fs::read_to_string(path).map_err(|e| e.to_string())
+//! };
+//! let text = std::fs::read_to_string("examples/scenarios/f16_throttle_step.json").unwrap();
 //! let mut sim = Simulation::from_json(&text, &files)?;
 //! let trim = sim.trim().unwrap().clone();
-//! assert_eq!(trim.values[1].0, "elevatorDeflection");
+//! assert_eq!(trim.values[0].0, "pitch_deg");
 //! assert!(trim.residual < 1e-10);
-//! sim.run_until(10.0)?;
-//! sim.set_input("elevatorDeflection", trim.values[1].1 - 1.0)?; // trailing edge up: nose up
-//! sim.run_until(12.0)?;
+//! sim.run_until(5.0)?;
+//! sim.set_input("pilotControl_long", 0.02)?; // a little aft stick: nose up
+//! sim.run_until(7.0)?;
 //! let pitch = sim.recorder().channel("eulerAngle_deg_Pitch").unwrap();
-//! assert!(pitch[120] > pitch[100] + 1.0);
+//! assert!(pitch[70] > pitch[50] + 0.5);
 //! # }
 //! # Ok::<(), aloft::Error>(())
 //! ```
@@ -49,7 +52,7 @@ pub mod assembly;
 mod constant;
 pub mod signals;
 
-pub use assembly::{InputDef, ModelSpec, StateSpec, Vehicle, VehicleSpec};
+pub use assembly::{InputDef, ModelSpec, StateRate, StateSpec, Vehicle, VehicleSpec};
 pub use constant::{Coefficients, ConstantAero};
 
 use crate::atmosphere::AirState;

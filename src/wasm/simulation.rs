@@ -178,7 +178,7 @@ pub(super) fn scenario_from_js(
         &files.map_or(JsValue::UNDEFINED, JsValue::from),
         &format!("{what}: files"),
     )?;
-    Scenario::from_value(&value, &crate::cases::WithBuiltinModels::fallback(&files)).map_err(js_error)
+    Scenario::from_value(&value, &files).map_err(js_error)
 }
 
 /// A check-case's scenario by id, with NASA's model files (`what` names the call).

@@ -66,10 +66,15 @@ export interface ModelSpec {
   bind?: Record<string, string>;
 }
 
-/** A state of the vehicle integrated with the rigid body: `d name / dt = derivative` (a model output). */
+/**
+ * A state of the vehicle integrated with the rigid body: `d name / dt = derivative`, a model
+ * output by name, or `{ ground_velocity_right_of: course }`: the Earth-relative horizontal
+ * velocity to the right of that true course (the distance right of a track of that course).
+ * Events may set or add to it by its name.
+ */
 export interface StateSpec {
   name: string;
-  derivative: string;
+  derivative: string | { ground_velocity_right_of: Quantity };
   initial?: Quantity;
 }
 

@@ -32,7 +32,7 @@ pub fn case_folder(#[wasm_bindgen(unchecked_param_type = "string")] id: JsValue)
 }
 
 /// The NASA model files check-case `id` names (`nesc:All_models/...`), which `fromCase`,
-/// `verifyCase` and `CaseView` need in their `files`; the case files' own models are built in.
+/// `verifyCase` and `CaseView` need in their `files`.
 #[wasm_bindgen(js_name = caseModelFiles)]
 pub fn case_model_files(
     #[wasm_bindgen(unchecked_param_type = "string")] id: JsValue,

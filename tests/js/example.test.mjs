@@ -61,9 +61,9 @@ test("the gym example: the PD controller beats holding the trim, which beats a r
 });
 
 test("the gym environment: a seed gives the same episode; reset starts over; an episode ends at its time", async () => {
-  const { GliderSpeedEnv, pd } = await import("../../examples/node/gym.mjs");
+  const { F16AltitudeEnv, pd } = await import("../../examples/node/gym.mjs");
   const episode = (seed) => {
-    const env = new GliderSpeedEnv({ seed, episodeSeconds: 2 });
+    const env = new F16AltitudeEnv({ seed, episodeSeconds: 2 });
     const seen = [Array.from(env.reset())];
     let r;
     do {
@@ -87,7 +87,7 @@ test("the worker_threads example splits a batch across threads with results bit-
     encoding: "utf8",
   });
   assert.equal(r.status, 0, r.stderr + r.stdout);
-  assert.match(r.stdout, /^1 thread: +40 gliders for 1 s in [\d.]+ s, \d+ vehicle-steps\/s$/m);
-  assert.match(r.stdout, /^2 threads: +40 gliders for 1 s in [\d.]+ s of stepping/m);
+  assert.match(r.stdout, /^1 thread: +40 F-16s for 1 s in [\d.]+ s, \d+ vehicle-steps\/s$/m);
+  assert.match(r.stdout, /^2 threads: +40 F-16s for 1 s in [\d.]+ s of stepping/m);
   assert.match(r.stdout, /speed-up [\d.]+x on \d+ cores; final states bit-identical to the 1-thread run/);
 });

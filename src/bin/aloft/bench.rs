@@ -57,8 +57,7 @@ pub fn scenario(w: &Workload, files: &dyn Files) -> Result<Scenario, String> {
     if let Some(o) = v.as_object_mut() {
         o.remove("verification");
     }
-    let files = aloft::cases::WithBuiltinModels::first(files);
-    Scenario::from_value(&v, &files).map_err(|e| format!("workload {}: {e}", w.name))
+    Scenario::from_value(&v, files).map_err(|e| format!("workload {}: {e}", w.name))
 }
 
 /// A row of the report, as `--json` prints it.

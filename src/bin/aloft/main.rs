@@ -181,7 +181,6 @@ fn verify(args: &[String]) -> Result<ExitCode, Failure> {
     for file in &scenario_files {
         let text = std::fs::read_to_string(file).map_err(|e| Failure::Input(format!("{file}: {e}")))?;
         let files = data::ModelFiles::new(&dir, &folder_of(file));
-        let files = aloft::cases::WithBuiltinModels::fallback(&files);
         cases.push(CaseDef::from_json(&text, &files).map_err(|e| in_file(file, e))?);
     }
     let start = Instant::now();
@@ -248,7 +247,6 @@ fn scenario_arg(args: &[String], extra: &[&str]) -> Result<(Scenario, String, Fl
         (Some(file), None) => {
             let text = std::fs::read_to_string(&file).map_err(|e| Failure::Input(format!("{file}: {e}")))?;
             let files = data::ModelFiles::new(&dir, &folder_of(&file));
-            let files = aloft::cases::WithBuiltinModels::fallback(&files);
             let scenario = Scenario::from_json(&text, &files).map_err(|e| in_file(&file, e))?;
             Ok((scenario, file, flags))
         }
@@ -408,8 +406,7 @@ fn web_data(args: &[String]) -> Result<ExitCode, Failure> {
             std::fs::write(&path, compact).map_err(|e| format!("{}: {e}", path.display()))?;
             names.push(serde_json::Value::String(file.clone()));
         }
-        // The NASA model files the case flies, for the page to give its CaseView (the
-        // case's own models are built in).
+        // The NASA model files the case flies, for the page to give its CaseView.
         let mut models = Vec::new();
         for reference in aloft::cases::model_references(id)? {
             let rel = reference.strip_prefix(aloft::cases::NESC).ok_or_else(|| {
