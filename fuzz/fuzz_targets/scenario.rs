@@ -1,6 +1,7 @@
 //! Scenario reader: any bytes are read or refused with an error naming the field; a
 //! scenario that is read starts (trimming if it says so) and takes a few steps, or fails
-//! with an error, without a panic or a hang. Model files are only the check-cases' own.
+//! with an error, without a panic or a hang. No model files are served: a scenario naming a
+//! DAVE-ML file is refused with an error (the DAVE-ML reader has a target of its own).
 #![no_main]
 
 use libfuzzer_sys::fuzz_target;
@@ -9,8 +10,7 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let files = aloft::cases::WithBuiltinModels::fallback(&aloft::scenario::NoFiles);
-    let Ok(scenario) = aloft::scenario::Scenario::from_json(text, &files) else {
+    let Ok(scenario) = aloft::scenario::Scenario::from_json(text, &aloft::scenario::NoFiles) else {
         return;
     };
     if let Ok(mut sim) = aloft::sim::Simulation::new(scenario) {

@@ -123,7 +123,7 @@ fn run(u: &mut Unstructured) -> arbitrary::Result<()> {
         let place = all[u.choose_index(all.len())?].clone();
         edit(&mut v, &place, NewValue::arbitrary(u)?);
     }
-    let files = aloft::cases::WithBuiltinModels::fallback(&aloft::scenario::NoFiles);
+    let files = aloft::scenario::NoFiles;
     if let Ok(scenario) = aloft::scenario::Scenario::from_value(&v, &files) {
         if let Ok(mut sim) = aloft::sim::Simulation::new(scenario) {
             let _ = sim.step_n(3);
