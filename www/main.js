@@ -90,17 +90,13 @@ function cached(url, load) {
  */
 async function fetchToolFile(id, name, complete) {
   const stem = `data/${id}/${name.replace(/\.csv$/, "")}`;
-  let first;
+  const bytes = (url) => cached(url, () => fetchFile(url, "bytes"));
+  const csv = () => cached(`${stem}.csv`, () => fetchText(`${stem}.csv`)); // the whole file
   try {
-    first = await cached(`${stem}.bin`, () => fetchFile(`${stem}.bin`, "bytes"));
+    const first = await bytes(`${stem}.bin`);
+    return complete && index.cases[id]?.more ? [first, await bytes(`${stem}.more.bin`)] : first;
   } catch {
-    return cached(`${stem}.csv`, () => fetchText(`data/${id}/${name}`)); // the whole file
-  }
-  if (!complete || !index.cases[id]?.more) return first;
-  try {
-    return [first, await cached(`${stem}.more.bin`, () => fetchFile(`${stem}.more.bin`, "bytes"))];
-  } catch {
-    return cached(`${stem}.csv`, () => fetchText(`data/${id}/${name}`)); // the whole file
+    return csv();
   }
 }
 
@@ -249,26 +245,22 @@ function verdictText(id, report, edited) {
     (leftOut.size ? ` (sim ${[...leftOut].join(", ")} left out, as CASES.md says)` : "");
   const total = report.channels.length + report.missing.length;
   if (report.status === "data-mismatch") return `Case ${id}: NASA's files differ from the pinned ones; not verified`;
+  // A first visit verifies the channels drawn; the table verifies the rest.
   const deferred = view.deferred().length;
-  if (deferred) {
-    // A first visit verifies the channels drawn; the table verifies the rest. The verdict on
-    // every channel is what `aloft verify` said when the page was built (data/index.json).
-    const rest = `; the verification table checks the other ${deferred}`;
-    if (report.status === "incomplete") {
-      return `Case ${id} incomplete: ${passing}/${total} drawn channels pass against the ${tools} that loaded ` +
-        `(missing: ${report.data.missing.join(", ")})${rest}`;
-    }
-    const built = index.cases[id]?.verified;
-    const here = `${passing}/${total} drawn channels pass against ${tools} in your browser${rest}`;
-    return built && ["pass", "fail"].includes(built.status)
-      ? `Case ${id} ${verdictWord(built.status)} on ${built.passing}/${built.total} channels (aloft verify, when this page was built); ${here}`
-      : `Case ${id}: ${here}`;
-  }
+  const drawn = deferred ? " drawn" : "";
+  const rest = deferred ? `; the verification table checks the other ${deferred}` : "";
   if (report.status === "incomplete") {
-    return `Case ${id} incomplete: ${passing}/${total} channels pass against the ${tools} that loaded ` +
-      `(missing: ${report.data.missing.join(", ")})`;
+    return `Case ${id} incomplete: ${passing}/${total}${drawn} channels pass against the ${tools} that loaded ` +
+      `(missing: ${report.data.missing.join(", ")})${rest}`;
   }
-  return `Case ${id} ${verdictWord(report.status)} on ${passing}/${total} channels against ${tools}`;
+  if (!deferred) return `Case ${id} ${verdictWord(report.status)} on ${passing}/${total} channels against ${tools}`;
+  // The verdict on every channel is what `aloft verify` said when the page was built
+  // (data/index.json).
+  const built = index.cases[id]?.verified;
+  const here = `${passing}/${total} drawn channels pass against ${tools} in your browser${rest}`;
+  return built && ["pass", "fail"].includes(built.status)
+    ? `Case ${id} ${verdictWord(built.status)} on ${built.passing}/${built.total} channels (aloft verify, when this page was built); ${here}`
+    : `Case ${id}: ${here}`;
 }
 
 // ---------------------------------------------------------------- figures
@@ -524,13 +516,13 @@ $("#zoom-reset").addEventListener("click", () => setWindow(0, Infinity));
 
 // ---------------------------------------------------------------- showing a case or an edited scenario
 
+let showing = null; // the show() in progress, if any
+
 /**
  * Show case `id` (or the `edited` scenario). A first visit downloads and verifies only the
  * channels the figures draw (`first` in data/index.json); the rest of NASA's data downloads,
  * and every channel is verified, with `complete` or once the verification table is open.
  */
-let showing = null; // the show() in progress, if any
-
 function show(id, edited = null, complete = false) {
   const p = showNow(id, edited, complete);
   showing = p;

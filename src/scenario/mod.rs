@@ -612,10 +612,10 @@ fn parse_events(
                 }
                 let value = parse_value(value, &path)?;
                 // A vehicle state (an integrator the scenario declares), in SI; else an input.
-                if let (None, Some((k, units))) = (vehicle.input_index(name), vehicle.state(name)) {
+                if let (None, Some((k, units, si))) = (vehicle.input_index(name), vehicle.state(name)) {
                     let x = crate::vehicle::assembly::value_in(&value, units)
                         .map_err(|e| Error::scenario(&path, e))?;
-                    state_list.push((k, x * vehicle.state_units()[k]));
+                    state_list.push((k, x * si));
                     continue;
                 }
                 let n = input_of(vehicle, name, &path)?;

@@ -1041,12 +1041,12 @@ impl Vehicle {
         self.states.iter().map(|s| s.initial).collect()
     }
 
-    /// The index of the state called `name`, and its unit as the model inputs it feeds
-    /// declare it.
+    /// The index of the state called `name`, its unit as the model inputs it feeds declare
+    /// it, and the SI value of one such unit.
     #[must_use]
-    pub fn state(&self, name: &str) -> Option<(usize, &str)> {
+    pub fn state(&self, name: &str) -> Option<(usize, &str, f64)> {
         let k = self.state_names.iter().position(|n| n == name)?;
-        Some((k, self.state_unit_names[k].as_str()))
+        Some((k, self.state_unit_names[k].as_str(), self.states[k].unit))
     }
 
     /// SI value of one unit of each state (the unit of the model input it feeds).

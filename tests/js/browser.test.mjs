@@ -112,6 +112,17 @@ function csvValueAt(text, name, t) {
   return undefined;
 }
 
+/** Hold the page's requests matching `pattern` until the function this returns is called. */
+async function holdRequests(page, pattern) {
+  let release;
+  const held = new Promise((r) => (release = r));
+  await page.route(pattern, async (route) => {
+    await held;
+    await route.continue();
+  });
+  return release;
+}
+
 /** Open the verification table and wait until the case on screen is verified on every channel. */
 async function openTable(page) {
   if (!(await page.$eval("#table-details", (d) => d.open))) await page.click("#table-details > summary");
@@ -642,12 +653,7 @@ test("while NASA's data downloads the status says so", async () => {
   const { page, errors } = await open();
   await page.goto(`${base}#case=01`);
   await settled(page);
-  let release;
-  const held = new Promise((r) => (release = r));
-  await page.route(/\/data\/06\/Atmos_06_sim_02\./, async (route) => {
-    await held;
-    await route.continue();
-  });
+  const release = await holdRequests(page, /\/data\/06\/Atmos_06_sim_02\./);
   await page.selectOption("#case", "06");
   await page.waitForFunction(() => /^Downloading NASA's data for case 06 \(\d\/\d files\)/.test(document.querySelector("#status").textContent));
   assert.equal(await page.evaluate(() => document.body.dataset.status), "loading");
@@ -665,12 +671,7 @@ test("the table opened while a case loads completes it, and a rest part that doe
   page.on("request", (r) => fetched.push(r.url()));
   await page.goto(`${base}#case=01`);
   await settled(page);
-  let release;
-  const held = new Promise((r) => (release = r));
-  await page.route(/\/data\/06\/Atmos_06_sim_02\.bin/, async (route) => {
-    await held;
-    await route.continue();
-  });
+  const release = await holdRequests(page, /\/data\/06\/Atmos_06_sim_02\.bin/);
   await page.route(/\/data\/06\/Atmos_06_sim_04\.more\.bin/, (route) => route.fulfill({ status: 404, body: "not found" }));
   await page.selectOption("#case", "06");
   await page.waitForFunction(() => /^Downloading NASA's data for case 06/.test(document.querySelector("#status").textContent));
