@@ -41,6 +41,45 @@ function guard(cls) {
   proto.free = function () { if (this instanceof cls && this.__wbg_ptr !== 0) free.call(this); };
 }
 
+// Simulation.observe(out) without most of the boundary's fixed cost, which for a vehicle
+// without aerodynamics is about half of what observe() costs: wasm writes the observation
+// into the simulation's own buffer and returns its address, and JavaScript copies it into
+// `out` through a view of that buffer kept on the object (never handed out; made again when
+// wasm memory grows or setObservation changes the layout). Anything but a Float64Array long
+// enough takes the checked path, which throws the error the Rust side words. Installed
+// before the guard, so observe() is guarded like every method; the unguarded functions it
+// calls are only ever called on a live object.
+{
+  const proto = aloft.Simulation.prototype;
+  const checked = proto.observe;
+  const inPlace = proto.__observeInPlace;
+  const names = proto.observationNames;
+  const setLayout = proto.setObservation;
+  const memory = aloft.__memory();
+  const view = Symbol("observation");
+  proto.observe = function observe(out) {
+    if (out instanceof Float64Array) {
+      const at = inPlace.call(this);
+      if (at !== 0) {
+        let v = this[view];
+        if (v === undefined || v.byteOffset !== at || v.buffer !== memory.buffer) {
+          const n = names.call(this).length; // allocates in wasm: may grow its memory
+          v = this[view] = new Float64Array(memory.buffer, at, n);
+        }
+        if (out.length >= v.length) {
+          out.set(v);
+          return;
+        }
+      }
+    }
+    checked.call(this, out);
+  };
+  proto.setObservation = function setObservation(channels) {
+    this[view] = undefined;
+    setLayout.call(this, channels);
+  };
+}
+
 for (const value of Object.values(aloft)) {
   if (typeof value === "function" && typeof value.prototype?.free === "function") guard(value);
 }

@@ -81,6 +81,18 @@ impl JsSimulation {
         copy_into(&out, &self.obs, "observe")
     }
 
+    /// The package entry point's fast path for `observe` (npm/index.js): the observation of
+    /// the current state written into this simulation's own buffer, whose byte address in
+    /// wasm memory is returned; 0 when it cannot be written, and `observe` then says why.
+    /// Not part of the API (no TypeScript declaration).
+    #[wasm_bindgen(js_name = __observeInPlace, skip_typescript)]
+    pub fn observe_in_place(&mut self) -> usize {
+        match self.inner.observe(&mut self.obs) {
+            Ok(()) => self.obs.as_ptr() as usize,
+            Err(_) => 0,
+        }
+    }
+
     /// The external loads and wind applied (`{ force, moment, wind }`: body-axis N and
     /// N·m, NED m/s or `null` for the scenario's wind).
     #[wasm_bindgen(getter, unchecked_return_type = "Disturbance")]

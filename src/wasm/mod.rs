@@ -4,8 +4,9 @@
 //! The bindings mirror the core: [`Simulation`](simulation::JsSimulation) wraps
 //! [`crate::sim::Simulation`], the free functions wrap [`crate::check`], and
 //! `CaseView` (feature `web`, in the page's build only) is what the web page draws. Values cross the boundary as
-//! plain JS objects and `Float64Array` copies, never as views into wasm memory; every error
-//! is a thrown JS `Error` with the Rust message, and no call panics.
+//! plain JS objects and `Float64Array` copies, never as views into wasm memory (the npm
+//! package's `observe` copies out of a view it keeps to itself, [`module_memory`]); every
+//! error is a thrown JS `Error` with the Rust message, and no call panics.
 #![cfg(target_arch = "wasm32")]
 
 mod batch;
@@ -18,6 +19,15 @@ mod types;
 mod verify;
 
 use wasm_bindgen::JsError;
+
+/// The module's `WebAssembly.Memory`, for the npm package's entry point (npm/index.js), which
+/// copies `observe`'s values out of the simulation's own buffer through a view of it that it
+/// never hands out. Not part of the API (no TypeScript declaration).
+#[wasm_bindgen::prelude::wasm_bindgen(js_name = __memory, skip_typescript)]
+#[must_use]
+pub fn module_memory() -> wasm_bindgen::JsValue {
+    wasm_bindgen::memory()
+}
 
 /// Turn any aloft error into a JS `Error` carrying its message.
 fn js_error(e: impl std::fmt::Display) -> JsError {

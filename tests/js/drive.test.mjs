@@ -60,6 +60,46 @@ test("observe writes the documented layout into a Float64Array", () => {
   sim.free();
 });
 
+test("observe's copy from the simulation's own buffer follows memory growth and layout changes", async () => {
+  // The package's observe() copies through a view of wasm memory that it keeps; a batch of
+  // one copies through the checked path. Both must give the same bits, also after wasm
+  // memory has grown (which detaches every view) and after the layout changed.
+  const aloft = await import("../../pkg/index.js");
+  const memory = aloft.default?.__memory?.() ?? aloft.__memory();
+  const s = { ...caseScenario("09"), vehicle: cannonball() };
+  delete s.verification;
+  s.record = "off";
+  const sim = new Simulation(s);
+  const twin = new Batch(s, {}, 1);
+  const same = (what) => {
+    const n = sim.observationNames().length;
+    assert.equal(twin.observationNames().length, n);
+    const a = new Float64Array(n + 2).fill(-1);
+    const b = new Float64Array(n);
+    sim.observe(a);
+    twin.observe(b);
+    assert.deepEqual(a.subarray(0, n), b, what);
+    assert.deepEqual([...a.subarray(n)], [-1, -1], `${what}: nothing written past the observation`);
+  };
+  sim.step(50);
+  for (let k = 0; k < 50; k++) twin.step();
+  same("after 50 steps");
+  const before = memory.buffer.byteLength;
+  const big = new Batch(s, {}, 4000);
+  assert.ok(memory.buffer.byteLength > before, "wasm memory grew");
+  sim.step(3);
+  for (let k = 0; k < 3; k++) twin.step();
+  same("after memory grew");
+  for (const channels of [["mach", "altitudeMsl_ft", "eulerAngle_deg_Roll"], ["mach"], []]) {
+    sim.setObservation(channels);
+    twin.setObservation(channels);
+    same(`observing ${JSON.stringify(channels)}`);
+  }
+  assert.throws(() => sim.observe(new Float64Array(17)), /holds 17 values, 18 are needed/);
+  for (const x of [sim, twin, big]) x.free();
+  assert.throws(() => sim.observe(new Float64Array(18)), /Simulation.observe: this Simulation has been freed/);
+});
+
 test("external loads and wind, resetTo, snapshot and restore", () => {
   const s = { ...caseScenario("09"), vehicle: cannonball() };
   delete s.verification;
