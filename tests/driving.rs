@@ -249,6 +249,136 @@ fn foreign_or_damaged_snapshots_are_refused_and_change_nothing() {
     assert_eq!(b.snapshot(), before);
 }
 
+/// `bytes` (a snapshot) with `patch` applied to its body and the checksum made anew: what
+/// a forger, or damage the checksum cannot see, would hand `restore`.
+fn resealed(bytes: &[u8], patch: impl Fn(&mut Vec<u8>)) -> Vec<u8> {
+    let mut body = bytes[..bytes.len() - 8].to_vec();
+    patch(&mut body);
+    let mut h = aloft::sim::Fnv64::new();
+    h.write(&body);
+    body.extend_from_slice(&h.finish().to_le_bytes());
+    body
+}
+
+fn put_f64(body: &mut [u8], at: usize, v: f64) {
+    body[at..at + 8].copy_from_slice(&v.to_le_bytes());
+}
+
+#[test]
+fn every_snapshot_of_a_run_restores_and_sealed_nonsense_does_not() {
+    // A run that stops on a condition in the middle of a step, snapshotted at every step.
+    for label in ["rk4", "dopri5"] {
+        let mut v = cannonball();
+        v["stop"] = json!({"when": [{"channel": "altitudeMsl_ft", "above": 5000}]});
+        if label == "dopri5" {
+            v["integrator"] = json!({"method": "dopri5", "rtol": 1e-9, "atol": 1e-9, "max_step": "0.5 s"});
+        }
+        let mut a = sim(&v);
+        let mut snaps = vec![a.snapshot()];
+        while a.stop().is_none() {
+            if a.step().is_err() {
+                break;
+            }
+            snaps.push(a.snapshot());
+        }
+        snaps.push(a.snapshot());
+        assert_eq!(a.stop().map(|s| s.reason.name()), Some("condition"), "{label}");
+        // A run may go on past its duration (30 s), and its snapshots restore there too.
+        let mut w = cannonball();
+        w["integrator"] = v["integrator"].clone();
+        let mut long = sim(&w);
+        long.run().unwrap();
+        long.step_n(3).unwrap();
+        assert!(long.time() > 30.0, "{label}");
+        let past = long.snapshot();
+        sim(&w).restore(&past).unwrap();
+        let mut b = sim(&v);
+        for (k, snap) in snaps.iter().enumerate() {
+            b.restore(snap)
+                .unwrap_or_else(|e| panic!("{label}: snapshot {k} of its own run: {e}"));
+            assert_eq!(&b.snapshot(), snap, "{label}: snapshot {k}");
+        }
+
+        // Sealed (the checksum made anew) but not a state of this run: refused, unchanged.
+        let last = snaps.last().unwrap();
+        let mid = &snaps[snaps.len() / 2];
+        let mut c = sim(&v);
+        c.run_until(1.0).unwrap();
+        let before = c.snapshot();
+        let refuse = |c: &mut Simulation, bytes: &[u8], says: &str| {
+            let e = c.restore(bytes).unwrap_err().to_string();
+            assert!(e.contains(says), "{label}: {e}");
+            assert_eq!(c.snapshot(), before, "{label}: a refused restore changes nothing");
+        };
+        // Body offsets: 20 time, 28 step count, 36 next output, 53 state (u32 length, values).
+        refuse(
+            &mut c,
+            &resealed(mid, |b| put_f64(b, 20, f64::NAN)),
+            "its time NaN s is not a time of a run",
+        );
+        refuse(
+            &mut c,
+            &resealed(mid, |b| put_f64(b, 20, -0.5)),
+            "its time -0.5 s is not a time of a run",
+        );
+        refuse(
+            &mut c,
+            &resealed(mid, |b| b[36..44].copy_from_slice(&u64::MAX.to_le_bytes())),
+            "beyond any run's",
+        );
+        refuse(
+            &mut c,
+            &resealed(mid, |b| put_f64(b, 57 + 8, f64::INFINITY)),
+            "its state hold a value that is not finite",
+        );
+        if label == "rk4" {
+            refuse(
+                &mut c,
+                &resealed(mid, |b| put_f64(b, 20, 1.234)),
+                "is not that of step",
+            );
+        }
+        // The stop's condition index (u32 after its flag, time and reason code) past the list.
+        let message = a.stop().unwrap().message.len();
+        let integrator_len = if label == "rk4" {
+            1
+        } else {
+            1 + 8 + 4 + 13 * 8 + 4 + (6 + 6 * 13) * 8
+        };
+        let index_at = last.len() - 8 - integrator_len - message - 4 - 4;
+        assert_eq!(
+            &last[index_at..index_at + 4],
+            &0u32.to_le_bytes(),
+            "{label}: the condition index"
+        );
+        refuse(
+            &mut c,
+            &resealed(last, |b| b[index_at] = 1),
+            "stopped on condition 1, this scenario has 1 stop conditions",
+        );
+        if label == "dopri5" {
+            // The integrator's time (after its flag, at the start of its part) and next step.
+            let t_int_at = last.len() - 8 - integrator_len + 1;
+            refuse(
+                &mut c,
+                &resealed(last, |b| put_f64(b, t_int_at, 1e9)),
+                "integrator's time",
+            );
+            let h_at = t_int_at + 8 + 4 + 13 * 8 + 4 + 2 * 8;
+            refuse(
+                &mut c,
+                &resealed(last, |b| put_f64(b, h_at, f64::NAN)),
+                "integrator's value 2 is NaN",
+            );
+            refuse(
+                &mut c,
+                &resealed(last, |b| put_f64(b, h_at, -0.1)),
+                "a positive next one",
+            );
+        }
+    }
+}
+
 #[test]
 fn recording_can_be_chosen_or_switched_off() {
     let mut v = cannonball();

@@ -564,15 +564,61 @@ fn a_step_size_underflow_is_an_error_naming_the_time() {
     let mut v = written();
     v["integrator"] = json!({"method": "dopri5", "rtol": 1e-300, "atol": 0});
     let s = parse(&v).unwrap();
-    let e = within_a_minute(move || {
-        Simulation::new(s)
-            .unwrap()
-            .run_until(1.0)
-            .unwrap_err()
-            .to_string()
+    let (e, reason) = within_a_minute(move || {
+        let mut sim = Simulation::new(s).unwrap();
+        let e = sim.run_until(1.0).unwrap_err().to_string();
+        (e, sim.stop().map(|s| s.reason))
     });
     assert!(e.starts_with("simulation: Dormand–Prince at t = 0"), "{e}");
     assert!(e.contains("step size"), "{e}");
+    assert_eq!(
+        reason,
+        Some(aloft::sim::StopReason::Integrator),
+        "not a non-finite state"
+    );
+}
+
+#[test]
+fn an_adaptive_run_that_needs_more_than_max_steps_stops_saying_so() {
+    // A ball spinning at 10⁴ rad/s: its attitude turns a radian every 0.1 ms, so DOPRI5 at
+    // 1e-10 takes about 2000 steps per 0.1 s output interval (its step shrinks as the rate grows).
+    let mut v = written();
+    v["initial"]["body_rate"] =
+        json!({"frame": "inertial", "p": "10000 rad/s", "q": "0 rad/s", "r": "0 rad/s"});
+    v["integrator"] = json!({"method": "dopri5", "rtol": 1e-10, "atol": 1e-10, "max_steps": 500});
+    let mut sim = Simulation::new(parse(&v).unwrap()).unwrap();
+    let e = sim.run().unwrap_err().to_string();
+    assert!(
+        e.starts_with("simulation: Dormand–Prince at t = ")
+            && e.contains("it has taken 500 steps since t = 0 s without reaching t = 0.1 s (the scenario's integrator.max_steps)"),
+        "{e}"
+    );
+    let stop = sim.stop().unwrap().clone();
+    assert_eq!(stop.reason, aloft::sim::StopReason::Integrator);
+    assert_eq!(stop.reason.name(), "integrator");
+    assert!(
+        stop.time > 0.0 && stop.time < 0.1 && sim.time() == stop.time,
+        "{stop:?}"
+    );
+    assert!(
+        sim.state_vector().iter().all(|x| x.is_finite()),
+        "the last good state is kept"
+    );
+    // What it recorded up to there stays, and the snapshot of the stopped run restores.
+    assert_eq!(sim.recorder().time(), [0.0]);
+    let snap = sim.snapshot();
+    let mut again = Simulation::new(parse(&v).unwrap()).unwrap();
+    again.restore(&snap).unwrap();
+    assert_eq!(again.stop(), sim.stop());
+    // The default allows the same run (100 000 steps per output).
+    v["integrator"] = json!({"method": "dopri5", "rtol": 1e-10, "atol": 1e-10});
+    let mut fine = Simulation::new(parse(&v).unwrap()).unwrap();
+    fine.run_until(0.2).unwrap();
+    for bad in [json!(0), json!(1.5), json!(2e9), json!("many")] {
+        v["integrator"]["max_steps"] = bad.clone();
+        let e = parse(&v).unwrap_err().to_string();
+        assert!(e.contains("integrator.max_steps"), "{bad}: {e}");
+    }
 }
 
 #[test]

@@ -106,6 +106,16 @@ pub struct Tolerances {
     pub max_step: f64,
     /// First step tried, s.
     pub initial_step: f64,
+    /// Most steps, accepted and rejected, the simulation lets it take to reach its next
+    /// output (or event, or stop), as Hairer's `NMAX`: a problem that needs more is stiff,
+    /// or asks for more accuracy than double precision gives, and the run stops saying so
+    /// instead of crawling. [`Tolerances::MAX_STEPS`] unless the scenario says otherwise.
+    pub max_steps: u64,
+}
+
+impl Tolerances {
+    /// The default of [`Tolerances::max_steps`]: Hairer's `NMAX` (`DOPRI5`, 1993).
+    pub const MAX_STEPS: u64 = 100_000;
 }
 
 /// Adaptive Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5):
@@ -192,7 +202,9 @@ impl DormandPrince {
     /// Put back what [`DormandPrince::internal_state`] gave.
     ///
     /// # Errors
-    /// A length that does not fit this integrator's system.
+    /// A length that does not fit this integrator's system, or values this integrator
+    /// cannot be in (not finite, a step that is not positive or longer than its largest, a
+    /// count that is not a whole number); nothing changes then.
     pub fn set_internal_state(&mut self, v: &[f64]) -> Result<(), String> {
         let n = self.tmp.len();
         if v.len() != 6 + 6 * n {
@@ -201,6 +213,25 @@ impl DormandPrince {
                 v.len(),
                 6 + 6 * n
             ));
+        }
+        // In use: the scalars, the derivative cache while it is valid, the dense output after
+        // a step. A run that stopped on a non-finite derivative leaves one in the unused cache.
+        let in_use = |i: usize| i < 6 || (i < 6 + n && v[3] == 1.0) || (i >= 6 + n && v[1] > 0.0);
+        if let Some(i) = (0..v.len()).find(|&i| in_use(i) && !v[i].is_finite()) {
+            return Err(format!("the integrator's value {i} is {}", v[i]));
+        }
+        let max = self.tol.max_step;
+        let (h_old, h) = (v[1], v[2]);
+        // The next step may be proposed longer than the largest (a step is clipped to it).
+        if !(h > 0.0 && (0.0..=max).contains(&h_old)) {
+            return Err(format!(
+                "the integrator's steps ({h_old} s last, {h} s next) are not a last step within \
+                 [0, {max}] s and a positive next one"
+            ));
+        }
+        let whole = |x: f64| x >= 0.0 && x.fract() == 0.0 && x < 2f64.powi(53);
+        if !(v[3] == 0.0 || v[3] == 1.0) || !whole(v[4]) || !whole(v[5]) {
+            return Err("the integrator's flag or step counts are not what it writes".into());
         }
         self.t_old = v[0];
         self.h_old = v[1];
@@ -213,6 +244,24 @@ impl DormandPrince {
             d.copy_from_slice(&v[6 + (i + 1) * n..6 + (i + 2) * n]);
         }
         Ok(())
+    }
+
+    /// The largest step it takes, s.
+    #[must_use]
+    pub fn max_step(&self) -> f64 {
+        self.tol.max_step
+    }
+
+    /// Steps taken, accepted and rejected.
+    #[must_use]
+    pub fn steps_tried(&self) -> u64 {
+        self.accepted + self.rejected
+    }
+
+    /// [`Tolerances::max_steps`].
+    #[must_use]
+    pub fn max_steps(&self) -> u64 {
+        self.tol.max_steps
     }
 
     /// Forget the derivative cache and the last step (call after changing the state or the
@@ -322,6 +371,8 @@ impl DormandPrince {
                 if sys.needs_projection(x) {
                     sys.project(x);
                     sys.derivative(*t, x, &mut self.k[0]);
+                    // Not finite there: the next step computes it again and says so.
+                    self.fsal_valid = all_finite(&self.k[0]);
                 } else {
                     self.k.swap(0, 6);
                 }
@@ -409,6 +460,7 @@ mod tests {
                 atol: 1e3,
                 max_step: h,
                 initial_step: h,
+                max_steps: Tolerances::MAX_STEPS,
             };
             let mut dp = DormandPrince::new(2, tol);
             let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
@@ -441,6 +493,7 @@ mod tests {
             atol: 1e-12,
             max_step: 10.0,
             initial_step: 0.01,
+            max_steps: Tolerances::MAX_STEPS,
         };
         let mut dp = DormandPrince::new(2, tol);
         let (mut t, mut x) = (0.0, vec![1.0, 0.0]);

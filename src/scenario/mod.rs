@@ -1194,12 +1194,20 @@ fn parse_integrator(o: Obj) -> Result<IntegratorSpec> {
             }
             let max_step = positive(&o, "max_step", o.opt_quantity("max_step", D::Time, 1.0)?)?;
             let initial_step = positive(&o, "initial_step", o.opt_quantity("initial_step", D::Time, 1e-3)?)?;
-            o.finish(&["method", "rtol", "atol", "max_step", "initial_step"])?;
+            let max_steps = o.opt_number("max_steps", Tolerances::MAX_STEPS as f64)?;
+            if !((1.0..=MAX_STEPS).contains(&max_steps) && max_steps.fract() == 0.0) {
+                return Err(o.err(
+                    "max_steps",
+                    format!("must be a whole number of steps from 1 to {MAX_STEPS:e}, got {max_steps}"),
+                ));
+            }
+            o.finish(&["method", "rtol", "atol", "max_step", "initial_step", "max_steps"])?;
             Ok(IntegratorSpec::DormandPrince(Tolerances {
                 rtol,
                 atol,
                 max_step,
                 initial_step,
+                max_steps: max_steps as u64,
             }))
         }
         other => Err(o.err(

@@ -16,7 +16,8 @@
 //! fires (ground contact, on by default for a run that starts above the ground; a channel
 //! crossing a value), and when it cannot go on: a state that is no longer finite, a vehicle
 //! that uses the air going below −5 km (where the Standard Atmosphere ends), a full
-//! recorder. A condition's crossing is located inside the step, to 1e-9 s (on RK4 steps of
+//! recorder, an adaptive integrator whose step underflows or that needs more than its
+//! `max_steps` to reach the next output. A condition's crossing is located inside the step, to 1e-9 s (on RK4 steps of
 //! the partial size, on Dormand–Prince's dense output), and the final sample is recorded at
 //! that time. Everything up to the stop is kept (time, state, recording); [`Simulation::stop`]
 //! says when and why, and further steps are refused until [`Simulation::reset`]. A stop by a
@@ -74,10 +75,14 @@ pub enum StopReason {
     NonFinite,
     /// The recorder holds [`MAX_SAMPLES`] samples.
     RecorderFull,
+    /// The adaptive integrator could not go on: its step underflowed, or it needed more than
+    /// its [`max_steps`](crate::integrate::Tolerances::max_steps) to reach the next output.
+    Integrator,
 }
 
 impl StopReason {
-    /// A short name: `ground`, `condition`, `below-atmosphere`, `non-finite`, `recorder-full`.
+    /// A short name: `ground`, `condition`, `below-atmosphere`, `non-finite`, `recorder-full`,
+    /// `integrator`.
     #[must_use]
     pub fn name(self) -> &'static str {
         match self {
@@ -86,6 +91,7 @@ impl StopReason {
             Self::BelowAtmosphere => "below-atmosphere",
             Self::NonFinite => "non-finite",
             Self::RecorderFull => "recorder-full",
+            Self::Integrator => "integrator",
         }
     }
 
@@ -891,6 +897,7 @@ impl Simulation {
             }
             StopReason::NonFinite => "the state is no longer finite".into(),
             StopReason::RecorderFull => "the recorder is full".into(),
+            StopReason::Integrator => "the adaptive integrator cannot go on".into(),
         }
     }
 
@@ -910,13 +917,21 @@ impl Simulation {
         for &k in fired {
             // Illinois (regula falsi with halving) on [t0, t1]: g(t0) ≥ 0 > g(t1), with
             // exact values (the step's screening may have kept a bound at t0).
+            // A state that is not finite (a partial step through a singularity, from an absurd
+            // state) says nothing of the condition: NaN, which never counts as fired, so the
+            // located end `b` always has a finite state.
+            let mut value_at = |this: &mut Self, t: f64, x: &mut [f64]| {
+                state_at(&mut this.model, t, x);
+                this.probe(t, x, true);
+                if x.iter().all(|v| v.is_finite()) {
+                    this.probe_scratch[k]
+                } else {
+                    f64::NAN
+                }
+            };
             let (mut a, mut b) = (t0, best.map_or(t1, |(t, _)| t));
-            state_at(&mut self.model, a, &mut x);
-            self.probe(a, &x, true);
-            let mut ga = self.probe_scratch[k].max(0.0);
-            state_at(&mut self.model, b, &mut x);
-            self.probe(b, &x, true);
-            let mut gb = self.probe_scratch[k];
+            let mut ga = value_at(self, a, &mut x).max(0.0);
+            let mut gb = value_at(self, b, &mut x);
             if gb >= 0.0 {
                 continue; // holds only after an earlier condition's stop
             }
@@ -935,9 +950,7 @@ impl Simulation {
                 if !(t > a && t < b) {
                     t = 0.5 * (a + b);
                 }
-                state_at(&mut self.model, t, &mut x);
-                self.probe(t, &x, true);
-                let g = self.probe_scratch[k];
+                let g = value_at(self, t, &mut x);
                 if g < 0.0 {
                     b = t;
                     gb = g;
@@ -965,6 +978,14 @@ impl Simulation {
 
     /// End the run at a located crossing: the state there, its sample, the stop.
     fn stop_at(&mut self, t: f64, k: usize, x: Vec<f64>) -> Result<()> {
+        if !x.iter().all(|v| v.is_finite()) {
+            // `locate` never gives one (see there); kept as the last line of defence.
+            let t0 = self.t;
+            return Err(self.non_finite(format!(
+                "the state became non-finite where a stop condition fired (t = {t} s); the run \
+                 is kept to t = {t0} s"
+            )));
+        }
         self.x.copy_from_slice(&x);
         self.t = t;
         if self.recorder.is_on() {
@@ -1122,27 +1143,64 @@ impl Simulation {
     /// (`inclusive`) or before it, and leave the public state at `stop` (or at the stop of
     /// the run).
     fn integrate_dopri_to(&mut self, stop: f64, inclusive: bool) -> Result<()> {
+        // The step budget (max_steps) runs from the public time, and again from each output
+        // passed, to the next output (or `stop`).
+        let (mut first, mut since) = match &self.stepper {
+            Stepper::Dopri { dp, .. } => (dp.steps_tried(), self.t),
+            Stepper::Rk4 { .. } => unreachable!("integrate_dopri_to on an RK4 simulation"),
+        };
         loop {
+            let passed = self.next_output;
             self.record_passed(stop, inclusive)?;
+            let next = self.output_grid.at(self.next_output).min(stop);
+            if self.next_output != passed {
+                since = self.output_grid.at(self.next_output - 1);
+            }
             let Stepper::Dopri { dp, t_int, x_int, .. } = &mut self.stepper else {
                 unreachable!("integrate_dopri_to on an RK4 simulation");
             };
+            if self.next_output != passed {
+                first = dp.steps_tried();
+            }
             if *t_int >= stop {
                 break;
             }
             let t_from = *t_int;
-            if let Err(e) = dp.step(&mut self.model, t_int, x_int) {
-                let what = match e {
-                    StepError::StepTooSmall { t, h } => {
-                        format!("at t = {t} s the step size {h:e} s underflowed")
-                    }
-                    StepError::NonFinite { t } => format!("at t = {t} s the state became non-finite"),
-                };
+            let over = dp.steps_tried() - first >= dp.max_steps();
+            let failed = if over {
+                Some((
+                    StopReason::Integrator,
+                    format!(
+                        "at t = {t_from} s it has taken {} steps since t = {since} s without \
+                         reaching t = {next} s (the scenario's integrator.max_steps): the motion \
+                         is too fast or stiff here for this tolerance, or the tolerance asks for \
+                         more accuracy than doubles give",
+                        dp.max_steps(),
+                    ),
+                ))
+            } else {
+                match dp.step(&mut self.model, t_int, x_int) {
+                    Ok(_) => None,
+                    Err(StepError::StepTooSmall { t, h }) => Some((
+                        StopReason::Integrator,
+                        format!("at t = {t} s the step size {h:e} s underflowed"),
+                    )),
+                    Err(StepError::NonFinite { t }) => Some((
+                        StopReason::NonFinite,
+                        format!("at t = {t} s the state became non-finite"),
+                    )),
+                }
+            };
+            if let Some((reason, what)) = failed {
                 // Keep the run to the integrator's last good state.
                 let (t, x) = (*t_int, x_int.clone());
                 self.x.copy_from_slice(&x);
                 self.t = t;
-                return Err(self.non_finite(format!("Dormand–Prince {what}; the run is kept to t = {t} s")));
+                let message = format!("Dormand–Prince {what}; the run is kept to t = {t} s");
+                return Err(match reason {
+                    StopReason::NonFinite => self.non_finite(message),
+                    _ => self.stop_now(reason, message),
+                });
             }
             if !self.probes.is_empty() {
                 let (t1, x1) = (*t_int, std::mem::take(x_int));

@@ -7,7 +7,10 @@
 //! external loads and wind, the stop conditions' last values, the stop (if any), and the
 //! adaptive integrator's carried state; last, an FNV-1a checksum (u64) of everything before
 //! it. Restoring checks all of it and refuses, with the reason, bytes that are damaged,
-//! truncated, of another format version or of another scenario. The recording is not part
+//! truncated, of another format version or of another scenario, and bytes that read but
+//! describe no state a run of this scenario can be in (a value that is not finite, a time off
+//! the RK4 step grid, an index past the scenario's lists, an integrator's state it cannot
+//! have): such bytes were forged, or damaged where the checksum cannot see. The recording is not part
 //! of a snapshot: after a restore it starts empty and goes on from the restored time.
 
 use std::fmt::Write as _;
@@ -126,6 +129,7 @@ fn reason_code(r: StopReason) -> (u8, u32) {
         StopReason::BelowAtmosphere => (2, 0),
         StopReason::NonFinite => (3, 0),
         StopReason::RecorderFull => (4, 0),
+        StopReason::Integrator => (5, 0),
     }
 }
 
@@ -136,6 +140,7 @@ fn reason_of(code: u8, index: u32) -> Result<StopReason> {
         2 => StopReason::BelowAtmosphere,
         3 => StopReason::NonFinite,
         4 => StopReason::RecorderFull,
+        5 => StopReason::Integrator,
         other => {
             return Err(Error::Simulation(format!(
                 "snapshot: unknown stop reason {other}"
@@ -144,7 +149,92 @@ fn reason_of(code: u8, index: u32) -> Result<StopReason> {
     })
 }
 
+/// What a snapshot says of a run, read and not yet applied.
+struct Restored<'a> {
+    t: f64,
+    steps: u64,
+    next_output: u64,
+    x: &'a [f64],
+    inputs: &'a [f64],
+    /// External force, moment and wind.
+    loads: [DVec3; 3],
+    stopped: Option<&'a Stop>,
+    /// The adaptive integrator's time and state.
+    integrator: Option<(f64, &'a [f64])>,
+}
+
 impl Simulation {
+    /// Whether a snapshot that reads (its checksum matches, so its bytes are as written, or
+    /// were forged with the checksum made anew) describes a state this scenario's run can be
+    /// in: every value finite, the time not negative (a run may go on past its duration)
+    /// and, for RK4, on the step grid (or within the step where a stop fell), counts and
+    /// indices in range, the adaptive integrator at most one step ahead of the public time. A run restored from anything else could step
+    /// into a non-finite time or index past its scenario's lists.
+    fn check_restorable(&self, r: &Restored<'_>) -> Result<()> {
+        let refuse = |what: String| Err(Error::Simulation(format!("snapshot: {what}")));
+        let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+        if !(r.t.is_finite() && r.t >= 0.0) {
+            return refuse(format!("its time {} s is not a time of a run", r.t));
+        }
+        // Counts a double counts exactly (the times are computed from them).
+        let most = 1u64 << 53;
+        if r.steps > most || r.next_output > most {
+            return refuse(format!(
+                "its step count {} or output index {} is beyond any run's (2^53)",
+                r.steps, r.next_output
+            ));
+        }
+        // (The stop conditions' last values are not checked: only their signs count, and a
+        // finite state far from the Earth can give an infinite or NaN one.)
+        for (what, values) in [("state", r.x), ("inputs", r.inputs)] {
+            if !finite(values) {
+                return refuse(format!("its {what} hold a value that is not finite"));
+            }
+        }
+        if !r.loads.iter().all(|v| v.is_finite()) {
+            return refuse("its external loads or wind are not finite".into());
+        }
+        if let Some(stop) = r.stopped {
+            if !stop.time.is_finite() {
+                return refuse(format!("its stop time {} is not finite", stop.time));
+            }
+            if let StopReason::Condition(i) = stop.reason {
+                let n = self.scenario.stop.when.len();
+                if i >= n {
+                    return refuse(format!(
+                        "it stopped on condition {i}, this scenario has {n} stop conditions"
+                    ));
+                }
+            }
+        }
+        match (&self.stepper, r.integrator) {
+            (Stepper::Rk4 { .. }, _) => {
+                let (t0, t1) = (self.step_grid.at(r.steps), self.step_grid.at(r.steps + 1));
+                let on_grid = if r.stopped.is_some() {
+                    t0 <= r.t && r.t <= t1
+                } else {
+                    r.t == t0
+                };
+                if !on_grid {
+                    return refuse(format!(
+                        "its time {} s is not that of step {} ({t0} s)",
+                        r.t, r.steps
+                    ));
+                }
+            }
+            (Stepper::Dopri { dp, .. }, Some((t_int, x_int))) => {
+                // The integrator is at most one step ahead of the public time.
+                if !((r.t..=r.t + dp.max_step()).contains(&t_int) && finite(x_int)) {
+                    return refuse(format!(
+                        "its integrator's time {t_int} s or state is not one of this run"
+                    ));
+                }
+            }
+            (Stepper::Dopri { .. }, None) => {}
+        }
+        Ok(())
+    }
+
     /// A fingerprint of the scenario (its whole definition, vehicle models included).
     fn fingerprint(&self) -> u64 {
         *self.fingerprint.get_or_init(|| {
@@ -279,11 +369,22 @@ impl Simulation {
         if r.at != body.len() {
             return Err(Error::Simulation("snapshot: unexpected bytes at its end".into()));
         }
-        if next_event > self.scenario.events.len() || !t.is_finite() {
-            return Err(Error::Simulation(
-                "snapshot: its time or event index is not of this scenario".into(),
-            ));
+        if next_event > self.scenario.events.len() {
+            return Err(Error::Simulation(format!(
+                "snapshot: its event index {next_event} is past this scenario's {} events",
+                self.scenario.events.len()
+            )));
         }
+        self.check_restorable(&Restored {
+            t,
+            steps,
+            next_output,
+            x: &x,
+            inputs: &inputs,
+            loads: [force, moment, wind],
+            stopped: stopped.as_ref(),
+            integrator: integrator.as_ref().map(|(t, x, _)| (*t, x.as_slice())),
+        })?;
         match (&mut self.stepper, integrator) {
             (Stepper::Rk4 { .. }, None) => {}
             (Stepper::Dopri { dp, t_int, x_int, .. }, Some((ti, xi, internal))) => {

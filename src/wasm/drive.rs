@@ -41,8 +41,8 @@ struct DisturbanceView {
 #[wasm_bindgen(js_class = Simulation)]
 impl JsSimulation {
     /// When and why the run stopped (`{ time, reason, condition, message }`; reason one of
-    /// "ground", "condition", "below-atmosphere", "non-finite", "recorder-full"), or
-    /// `undefined` while it runs.
+    /// "ground", "condition", "below-atmosphere", "non-finite", "recorder-full",
+    /// "integrator"), or `undefined` while it runs.
     #[wasm_bindgen(getter, js_name = stopReason, unchecked_return_type = "StopInfo | undefined")]
     pub fn stop_reason(&self) -> Result<JsValue, JsError> {
         match self.inner.stop() {

@@ -123,7 +123,7 @@ export type RecordSpec = "all" | "off" | { channels: RecordedName[] };
 /** When and why a run stopped. */
 export interface StopInfo {
   time: number;
-  reason: "ground" | "condition" | "below-atmosphere" | "non-finite" | "recorder-full";
+  reason: "ground" | "condition" | "below-atmosphere" | "non-finite" | "recorder-full" | "integrator";
   /** The index in `stop.when` of the condition that fired. */
   condition: number | null;
   message: string;
@@ -164,7 +164,7 @@ export interface InitialSpec {
 
 export type IntegratorSpec =
   | { method: "rk4"; step: Quantity }
-  | { method: "dopri5"; rtol?: number; atol?: number; max_step?: Quantity; initial_step?: Quantity };
+  | { method: "dopri5"; rtol?: number; atol?: number; max_step?: Quantity; initial_step?: Quantity; max_steps?: number };
 
 /** How a check-case is compared with NASA's data (read by the verification, ignored by the simulation). */
 export interface VerificationSpec {
