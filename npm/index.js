@@ -44,8 +44,8 @@ function guard(cls) {
 // Simulation.observe(out) without most of the boundary's fixed cost, which for a vehicle
 // without aerodynamics is about half of what observe() costs: wasm writes the observation
 // into the simulation's own buffer and returns its address, and JavaScript copies it into
-// `out` through a view of that buffer kept on the object (never handed out; made again when
-// wasm memory grows or setObservation changes the layout). Anything but a Float64Array long
+// `out` through a view of that buffer kept for the object in a WeakMap (never handed out;
+// made again when wasm memory grows or setObservation changes the layout). Anything but a Float64Array long
 // enough takes the checked path, which throws the error the Rust side words. Installed
 // before the guard, so observe() is guarded like every method; the unguarded functions it
 // calls are only ever called on a live object.
@@ -56,15 +56,16 @@ function guard(cls) {
   const names = proto.observationNames;
   const setLayout = proto.setObservation;
   const memory = aloft.__memory();
-  const view = Symbol("observation");
+  const views = new WeakMap();
   proto.observe = function observe(out) {
     if (out instanceof Float64Array) {
       const at = inPlace.call(this);
       if (at !== 0) {
-        let v = this[view];
+        let v = views.get(this);
         if (v === undefined || v.byteOffset !== at || v.buffer !== memory.buffer) {
           const n = names.call(this).length; // allocates in wasm: may grow its memory
-          v = this[view] = new Float64Array(memory.buffer, at, n);
+          v = new Float64Array(memory.buffer, at, n);
+          views.set(this, v);
         }
         if (out.length >= v.length) {
           out.set(v);
@@ -75,7 +76,7 @@ function guard(cls) {
     checked.call(this, out);
   };
   proto.setObservation = function setObservation(channels) {
-    this[view] = undefined;
+    views.delete(this);
     setLayout.call(this, channels);
   };
 }

@@ -328,6 +328,11 @@ fn every_snapshot_of_a_run_restores_and_sealed_nonsense_does_not() {
         );
         refuse(
             &mut c,
+            &resealed(mid, |b| b[36..44].copy_from_slice(&0u64.to_le_bytes())),
+            "its next output 0 is not the one after its time",
+        );
+        refuse(
+            &mut c,
             &resealed(mid, |b| put_f64(b, 57 + 8, f64::INFINITY)),
             "its state hold a value that is not finite",
         );

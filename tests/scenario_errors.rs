@@ -590,7 +590,9 @@ fn an_adaptive_run_that_needs_more_than_max_steps_stops_saying_so() {
     let e = sim.run().unwrap_err().to_string();
     assert!(
         e.starts_with("simulation: Dormand–Prince at t = ")
-            && e.contains("it has taken 500 steps since t = 0 s without reaching t = 0.1 s (the scenario's integrator.max_steps)"),
+            && e.contains(
+                "steps since t = 0 s without reaching t = 0.1 s (the scenario's integrator.max_steps is 500)"
+            ),
         "{e}"
     );
     let stop = sim.stop().unwrap().clone();
@@ -610,7 +612,17 @@ fn an_adaptive_run_that_needs_more_than_max_steps_stops_saying_so() {
     let mut again = Simulation::new(parse(&v).unwrap()).unwrap();
     again.restore(&snap).unwrap();
     assert_eq!(again.stop(), sim.stop());
-    // The default allows the same run (100 000 steps per output).
+    // Steps that max_step alone makes necessary do not count: one output at the end of a
+    // 30 s run with steps of at most 1 ms takes 30 000 steps, with max_steps 1000.
+    let mut w = written();
+    w["integrator"] =
+        json!({"method": "dopri5", "rtol": 1e-9, "atol": 1e-9, "max_step": "1 ms", "max_steps": 1000});
+    w["output_step"] = "30 s".into();
+    let mut long = Simulation::new(parse(&w).unwrap()).unwrap();
+    long.run().unwrap();
+    assert_eq!(long.time(), 30.0);
+    assert!(long.steps_taken() >= 30_000, "{}", long.steps_taken());
+    // The default allows the spinning ball (100 000 steps per output).
     v["integrator"] = json!({"method": "dopri5", "rtol": 1e-10, "atol": 1e-10});
     let mut fine = Simulation::new(parse(&v).unwrap()).unwrap();
     fine.run_until(0.2).unwrap();

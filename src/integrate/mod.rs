@@ -107,9 +107,10 @@ pub struct Tolerances {
     /// First step tried, s.
     pub initial_step: f64,
     /// Most steps, accepted and rejected, the simulation lets it take to reach its next
-    /// output (or event, or stop), as Hairer's `NMAX`: a problem that needs more is stiff,
-    /// or asks for more accuracy than double precision gives, and the run stops saying so
-    /// instead of crawling. [`Tolerances::MAX_STEPS`] unless the scenario says otherwise.
+    /// output (or event, or stop) beyond those `max_step` alone makes necessary, as Hairer's
+    /// `NMAX`: a problem that needs more is stiff or very fast there, or asks for more
+    /// accuracy than double precision gives, and the run stops saying so instead of
+    /// crawling. [`Tolerances::MAX_STEPS`] unless the scenario says otherwise.
     pub max_steps: u64,
 }
 

@@ -988,16 +988,25 @@ impl Simulation {
         }
         self.x.copy_from_slice(&x);
         self.t = t;
-        if self.recorder.is_on() {
+        let recorded = if self.recorder.is_on() {
             let o = self.model.outputs_with(t, &x, self.recorder.needs());
             // The final sample is recorded at the stop's time, whatever the output grid.
             let next = self.next_output;
-            self.record(&o)?;
+            let r = self.record(&o);
             self.next_output = next;
+            r
+        } else {
+            Ok(())
+        };
+        if self.stopped.is_some() {
+            // The recorder was full: that is the stop.
+            return recorded;
         }
+        // The run stops here even when memory for its last sample ran out (the error then).
         let reason = self.probes[k].reason();
         let message = self.describe(reason);
         let e = self.stop_now(reason, message);
+        recorded?;
         if reason.is_normal() {
             Ok(())
         } else {
@@ -1166,15 +1175,18 @@ impl Simulation {
                 break;
             }
             let t_from = *t_int;
-            let over = dp.steps_tried() - first >= dp.max_steps();
-            let failed = if over {
+            // max_steps beyond the steps its largest step alone makes necessary.
+            let forced = ((next - since) / dp.max_step()).ceil();
+            let allowed = dp.max_steps().saturating_add(forced as u64);
+            let taken = dp.steps_tried() - first;
+            let failed = if taken >= allowed {
                 Some((
                     StopReason::Integrator,
                     format!(
-                        "at t = {t_from} s it has taken {} steps since t = {since} s without \
-                         reaching t = {next} s (the scenario's integrator.max_steps): the motion \
-                         is too fast or stiff here for this tolerance, or the tolerance asks for \
-                         more accuracy than doubles give",
+                        "at t = {t_from} s it has taken {taken} steps since t = {since} s without \
+                         reaching t = {next} s (the scenario's integrator.max_steps is {}): the \
+                         motion is too fast or stiff here for this tolerance, or the tolerance \
+                         asks for more accuracy than doubles give",
                         dp.max_steps(),
                     ),
                 ))

@@ -178,10 +178,11 @@ impl Simulation {
         }
         // Counts a double counts exactly (the times are computed from them).
         let most = 1u64 << 53;
-        if r.steps > most || r.next_output > most {
+        let dt = self.scenario.output_step;
+        if r.steps > most || r.next_output > most || r.t / dt >= most as f64 {
             return refuse(format!(
-                "its step count {} or output index {} is beyond any run's (2^53)",
-                r.steps, r.next_output
+                "its step count {}, output index {} or time {} s is beyond any run's (2^53 steps)",
+                r.steps, r.next_output, r.t
             ));
         }
         // (The stop conditions' last values are not checked: only their signs count, and a
@@ -231,6 +232,18 @@ impl Simulation {
                 }
             }
             (Stepper::Dopri { .. }, None) => {}
+        }
+        // The next output is the first at or after the time (or the one after, once that is
+        // recorded); one either side allows for the rounding of two grids.
+        let first = {
+            let k = (r.t / dt).floor() as u64;
+            k + u64::from(self.output_grid.at(k) < r.t)
+        };
+        if r.next_output + 1 < first || r.next_output > first + 2 {
+            return refuse(format!(
+                "its next output {} is not the one after its time {} s (output {first})",
+                r.next_output, r.t
+            ));
         }
         Ok(())
     }

@@ -22,7 +22,8 @@ use wasm_bindgen::JsError;
 
 /// The module's `WebAssembly.Memory`, for the npm package's entry point (npm/index.js), which
 /// copies `observe`'s values out of the simulation's own buffer through a view of it that it
-/// never hands out. Not part of the API (no TypeScript declaration).
+/// keeps to itself. Not part of the API (no TypeScript declaration; reachable from the
+/// bindings' exports, as a wasm-bindgen module's memory always is).
 #[wasm_bindgen::prelude::wasm_bindgen(js_name = __memory, skip_typescript)]
 #[must_use]
 pub fn module_memory() -> wasm_bindgen::JsValue {

@@ -96,6 +96,11 @@ test("observe's copy from the simulation's own buffer follows memory growth and 
     same(`observing ${JSON.stringify(channels)}`);
   }
   assert.throws(() => sim.observe(new Float64Array(17)), /holds 17 values, 18 are needed/);
+  // A simulation that takes no new properties observes too (the view is kept beside it).
+  Object.preventExtensions(sim);
+  sim.step();
+  twin.step();
+  same("not extensible");
   for (const x of [sim, twin, big]) x.free();
   assert.throws(() => sim.observe(new Float64Array(18)), /Simulation.observe: this Simulation has been freed/);
 });
