@@ -84,6 +84,18 @@ test("observe's copy from the simulation's own buffer follows memory growth and 
   sim.step(50);
   for (let k = 0; k < 50; k++) twin.step();
   same("after 50 steps");
+  // The fast path is the one taken: it copies from the same view each time (the checked
+  // path hands `set` a new view of wasm memory on every call).
+  const seen = [];
+  const spied = new Float64Array(sim.observationNames().length);
+  spied.set = function (src, at) {
+    seen.push(src);
+    return Float64Array.prototype.set.call(this, src, at);
+  };
+  sim.observe(spied);
+  sim.observe(spied);
+  assert.equal(seen.length, 2);
+  assert.equal(seen[0], seen[1], "observe copies from the view it keeps");
   const before = memory.buffer.byteLength;
   const big = new Batch(s, {}, 4000);
   assert.ok(memory.buffer.byteLength > before, "wasm memory grew");
