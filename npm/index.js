@@ -45,8 +45,9 @@ function guard(cls) {
 // without aerodynamics is about half of what observe() costs: wasm writes the observation
 // into the simulation's own buffer and returns its address, and JavaScript copies it into
 // `out` through a view of that buffer kept for the object in a WeakMap (never handed out;
-// made again when wasm memory grows or setObservation changes the layout). Anything but a Float64Array long
-// enough takes the checked path, which throws the error the Rust side words. Installed
+// made again when wasm memory grows or setObservation changes the layout). Anything but a
+// Float64Array long enough takes the checked path, which throws the error the Rust side
+// words. Installed
 // before the guard, so observe() is guarded like every method; the unguarded functions it
 // calls are only ever called on a live object.
 {

@@ -208,6 +208,14 @@ fn a_restored_snapshot_continues_bit_for_bit() {
     }
 }
 
+/// That `s` refuses `bytes` with a message containing `says`, and is unchanged after.
+fn refused(s: &mut Simulation, bytes: &[u8], says: &str, label: &str) {
+    let before = s.snapshot();
+    let e = s.restore(bytes).unwrap_err().to_string();
+    assert!(e.contains(says), "{label}: {e}");
+    assert_eq!(s.snapshot(), before, "{label}: a refused restore changes nothing");
+}
+
 #[test]
 fn foreign_or_damaged_snapshots_are_refused_and_change_nothing() {
     let v = cannonball();
@@ -217,11 +225,7 @@ fn foreign_or_damaged_snapshots_are_refused_and_change_nothing() {
     let mut b = sim(&v);
     b.run_until(1.0).unwrap();
     let before = b.snapshot();
-    let refuse = |b: &mut Simulation, bytes: &[u8], says: &str| {
-        let e = b.restore(bytes).unwrap_err().to_string();
-        assert!(e.contains(says), "{e}");
-        assert_eq!(b.snapshot(), before, "a refused restore changes nothing");
-    };
+    let refuse = |b: &mut Simulation, bytes: &[u8], says: &str| refused(b, bytes, says, "rk4");
     refuse(&mut b, b"hello", "not an aloft snapshot");
     refuse(&mut b, &snap[..snap.len() - 9], "damaged");
     let mut flipped = snap.clone();
@@ -304,12 +308,7 @@ fn every_snapshot_of_a_run_restores_and_sealed_nonsense_does_not() {
         let mid = &snaps[snaps.len() / 2];
         let mut c = sim(&v);
         c.run_until(1.0).unwrap();
-        let before = c.snapshot();
-        let refuse = |c: &mut Simulation, bytes: &[u8], says: &str| {
-            let e = c.restore(bytes).unwrap_err().to_string();
-            assert!(e.contains(says), "{label}: {e}");
-            assert_eq!(c.snapshot(), before, "{label}: a refused restore changes nothing");
-        };
+        let refuse = |c: &mut Simulation, bytes: &[u8], says: &str| refused(c, bytes, says, label);
         // Body offsets: 20 time, 28 step count, 36 next output, 53 state (u32 length, values).
         refuse(
             &mut c,

@@ -268,7 +268,7 @@ fn vehicle_states_integrate_the_ground_velocity_right_of_a_course_with_both_inte
                     atol: 1e-10,
                     max_step: 0.1,
                     initial_step: 1e-3,
-                    max_steps: aloft::integrate::Tolerances::MAX_STEPS,
+                    max_steps: aloft::integrate::Tolerances::DEFAULT_MAX_STEPS,
                 });
         }
         let mut sim = Simulation::new(scenario).unwrap();

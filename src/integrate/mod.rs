@@ -110,13 +110,13 @@ pub struct Tolerances {
     /// output (or event, or stop) beyond those `max_step` alone makes necessary, as Hairer's
     /// `NMAX`: a problem that needs more is stiff or very fast there, or asks for more
     /// accuracy than double precision gives, and the run stops saying so instead of
-    /// crawling. [`Tolerances::MAX_STEPS`] unless the scenario says otherwise.
+    /// crawling. [`Tolerances::DEFAULT_MAX_STEPS`] unless the scenario says otherwise.
     pub max_steps: u64,
 }
 
 impl Tolerances {
     /// The default of [`Tolerances::max_steps`]: Hairer's `NMAX` (`DOPRI5`, 1993).
-    pub const MAX_STEPS: u64 = 100_000;
+    pub const DEFAULT_MAX_STEPS: u64 = 100_000;
 }
 
 /// Adaptive Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, *Solving ODEs I*, §II.5):
@@ -204,8 +204,9 @@ impl DormandPrince {
     ///
     /// # Errors
     /// A length that does not fit this integrator's system, or values this integrator
-    /// cannot be in (not finite, a step that is not positive or longer than its largest, a
-    /// count that is not a whole number); nothing changes then.
+    /// cannot be in (a value in use that is not finite, a last step outside [0, max_step], a
+    /// next step that is not positive, a count that is not a whole number); nothing changes
+    /// then.
     pub fn set_internal_state(&mut self, v: &[f64]) -> Result<(), String> {
         let n = self.tmp.len();
         if v.len() != 6 + 6 * n {
@@ -461,7 +462,7 @@ mod tests {
                 atol: 1e3,
                 max_step: h,
                 initial_step: h,
-                max_steps: Tolerances::MAX_STEPS,
+                max_steps: Tolerances::DEFAULT_MAX_STEPS,
             };
             let mut dp = DormandPrince::new(2, tol);
             let (mut t, mut x) = (0.0, vec![1.0, 0.0]);
@@ -494,7 +495,7 @@ mod tests {
             atol: 1e-12,
             max_step: 10.0,
             initial_step: 0.01,
-            max_steps: Tolerances::MAX_STEPS,
+            max_steps: Tolerances::DEFAULT_MAX_STEPS,
         };
         let mut dp = DormandPrince::new(2, tol);
         let (mut t, mut x) = (0.0, vec![1.0, 0.0]);

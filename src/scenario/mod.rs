@@ -1194,7 +1194,7 @@ fn parse_integrator(o: Obj) -> Result<IntegratorSpec> {
             }
             let max_step = positive(&o, "max_step", o.opt_quantity("max_step", D::Time, 1.0)?)?;
             let initial_step = positive(&o, "initial_step", o.opt_quantity("initial_step", D::Time, 1e-3)?)?;
-            let max_steps = o.opt_number("max_steps", Tolerances::MAX_STEPS as f64)?;
+            let max_steps = o.opt_number("max_steps", Tolerances::DEFAULT_MAX_STEPS as f64)?;
             if !((1.0..=MAX_STEPS).contains(&max_steps) && max_steps.fract() == 0.0) {
                 return Err(o.err(
                     "max_steps",

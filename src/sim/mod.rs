@@ -17,9 +17,9 @@
 //! crossing a value), and when it cannot go on: a state that is no longer finite, a vehicle
 //! that uses the air going below −5 km (where the Standard Atmosphere ends), a full
 //! recorder, an adaptive integrator whose step underflows or that needs more than its
-//! `max_steps` to reach the next output. A condition's crossing is located inside the step, to 1e-9 s (on RK4 steps of
-//! the partial size, on Dormand–Prince's dense output), and the final sample is recorded at
-//! that time. Everything up to the stop is kept (time, state, recording); [`Simulation::stop`]
+//! `max_steps` to reach the next output. A condition's crossing is located inside the step,
+//! to 1e-9 s (on RK4 steps of the partial size, on Dormand–Prince's dense output), and the
+//! final sample is recorded at that time. Everything up to the stop is kept (time, state, recording); [`Simulation::stop`]
 //! says when and why, and further steps are refused until [`Simulation::reset`]. A stop by a
 //! condition is the run's normal end (the call that reached it returns `Ok`); the others are
 //! returned as errors too. Only invalid arguments leave a simulation exactly as it was.
@@ -429,6 +429,12 @@ impl Simulation {
         &self.recorder
     }
 
+    /// The index of the first output time at or after `t`.
+    fn first_output_from(&self, t: f64) -> u64 {
+        let k = (t / self.scenario.output_step).floor() as u64;
+        k + u64::from(self.output_grid.at(k) < t)
+    }
+
     /// Record `spec` from now on: the history so far is dropped, and the current state is
     /// the first sample of the new one.
     ///
@@ -445,10 +451,7 @@ impl Simulation {
         }
         self.recorder = Recorder::with(&self.model.vehicle, spec);
         self.scenario.record = spec.clone();
-        self.next_output = (self.t / self.scenario.output_step).floor() as u64;
-        if self.output_grid.at(self.next_output) < self.t {
-            self.next_output += 1;
-        }
+        self.next_output = self.first_output_from(self.t);
         let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
         self.recorder
             .push(&o, &self.model.vehicle)
@@ -1159,16 +1162,17 @@ impl Simulation {
             Stepper::Rk4 { .. } => unreachable!("integrate_dopri_to on an RK4 simulation"),
         };
         loop {
-            let passed = self.next_output;
+            let before = self.next_output;
             self.record_passed(stop, inclusive)?;
             let next = self.output_grid.at(self.next_output).min(stop);
-            if self.next_output != passed {
+            let passed = self.next_output != before;
+            if passed {
                 since = self.output_grid.at(self.next_output - 1);
             }
             let Stepper::Dopri { dp, t_int, x_int, .. } = &mut self.stepper else {
                 unreachable!("integrate_dopri_to on an RK4 simulation");
             };
-            if self.next_output != passed {
+            if passed {
                 first = dp.steps_tried();
             }
             if *t_int >= stop {

@@ -10,8 +10,9 @@
 //! truncated, of another format version or of another scenario, and bytes that read but
 //! describe no state a run of this scenario can be in (a value that is not finite, a time off
 //! the RK4 step grid, an index past the scenario's lists, an integrator's state it cannot
-//! have): such bytes were forged, or damaged where the checksum cannot see. The recording is not part
-//! of a snapshot: after a restore it starts empty and goes on from the restored time.
+//! have): such bytes were forged, or damaged where the checksum cannot see. The recording is
+//! not part of a snapshot: after a restore it starts empty and goes on from the restored
+//! time.
 
 use std::fmt::Write as _;
 
@@ -154,6 +155,7 @@ struct Restored<'a> {
     t: f64,
     steps: u64,
     next_output: u64,
+    next_event: usize,
     x: &'a [f64],
     inputs: &'a [f64],
     /// External force, moment and wind.
@@ -168,8 +170,9 @@ impl Simulation {
     /// were forged with the checksum made anew) describes a state this scenario's run can be
     /// in: every value finite, the time not negative (a run may go on past its duration)
     /// and, for RK4, on the step grid (or within the step where a stop fell), counts and
-    /// indices in range, the adaptive integrator at most one step ahead of the public time. A run restored from anything else could step
-    /// into a non-finite time or index past its scenario's lists.
+    /// indices in range, the adaptive integrator at most one step ahead of the public time. A
+    /// run restored from anything else could step into a non-finite time or an index past
+    /// its scenario's lists.
     fn check_restorable(&self, r: &Restored<'_>) -> Result<()> {
         let refuse = |what: String| Err(Error::Simulation(format!("snapshot: {what}")));
         let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
@@ -194,6 +197,13 @@ impl Simulation {
         }
         if !r.loads.iter().all(|v| v.is_finite()) {
             return refuse("its external loads or wind are not finite".into());
+        }
+        let events = self.scenario.events.len();
+        if r.next_event > events {
+            return refuse(format!(
+                "its event index {} is past this scenario's {events} events",
+                r.next_event
+            ));
         }
         if let Some(stop) = r.stopped {
             if !stop.time.is_finite() {
@@ -235,10 +245,7 @@ impl Simulation {
         }
         // The next output is the first at or after the time (or the one after, once that is
         // recorded); one either side allows for the rounding of two grids.
-        let first = {
-            let k = (r.t / dt).floor() as u64;
-            k + u64::from(self.output_grid.at(k) < r.t)
-        };
+        let first = self.first_output_from(r.t);
         if r.next_output + 1 < first || r.next_output > first + 2 {
             return refuse(format!(
                 "its next output {} is not the one after its time {} s (output {first})",
@@ -382,16 +389,11 @@ impl Simulation {
         if r.at != body.len() {
             return Err(Error::Simulation("snapshot: unexpected bytes at its end".into()));
         }
-        if next_event > self.scenario.events.len() {
-            return Err(Error::Simulation(format!(
-                "snapshot: its event index {next_event} is past this scenario's {} events",
-                self.scenario.events.len()
-            )));
-        }
         self.check_restorable(&Restored {
             t,
             steps,
             next_output,
+            next_event,
             x: &x,
             inputs: &inputs,
             loads: [force, moment, wind],

@@ -49,7 +49,7 @@ pub fn with_dopri(id: &str, tol: f64) -> Scenario {
         atol: tol,
         max_step: 1.0,
         initial_step: 1e-3,
-        max_steps: Tolerances::MAX_STEPS,
+        max_steps: Tolerances::DEFAULT_MAX_STEPS,
     });
     s
 }
