@@ -2,7 +2,7 @@
 //! (the browser canvas in the web page; SVG or bitmaps natively).
 //!
 //! The figures are computed first ([`channel_figure`], [`ground_track`]) as plain data, then
-//! drawn ([`draw_channel`], [`draw_track`]); the data half is tested natively.
+//! drawn ([`draw_values`], [`draw_errors`], [`draw_track`]); the data half is tested natively.
 
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
