@@ -5,6 +5,8 @@
 //! speeds of sound to 0.001 m/s), so each value is checked to half a unit in its last
 //! printed digit.
 
+mod support;
+
 use aloft::atmosphere::us1976;
 
 /// Half a unit in the last of `digits` significant digits of `printed`.
@@ -255,4 +257,28 @@ fn us1976_is_continuous_at_86_km_and_defined_above_1000_km() {
         );
         last = a.density;
     }
+}
+
+/// Equivalent airspeed is defined against the Standard's sea-level density (1.2250 kg/m³),
+/// not against the sea level of the atmosphere flown: air dispersed 10 % denser raises EAS by
+/// √1.1 as it raises the dynamic pressure by 1.1 (same state, case 09's launch at t = 0).
+#[test]
+fn equivalent_airspeed_sees_a_dispersed_density() {
+    use aloft::atmosphere::{Atmosphere, Dispersion};
+    let first = |atmosphere: Atmosphere| {
+        let mut s = support::scenario("09");
+        s.planet.atmosphere = atmosphere;
+        let mut sim = aloft::sim::Simulation::new(s).unwrap();
+        sim.run_until(0.1).unwrap();
+        let at0 = |name: &str| sim.recorder().channel(name).unwrap()[0];
+        (at0("equivalentAirspeed_nmi_h"), at0("dynamicPressure_lbf_ft2"))
+    };
+    let (eas, qbar) = first(Atmosphere::Us1976);
+    let denser = Dispersion {
+        density: 1.1,
+        ..Dispersion::default()
+    };
+    let (eas_d, qbar_d) = first(Atmosphere::Us1976Dispersed(denser));
+    assert!((qbar_d / qbar - 1.1).abs() < 1e-14, "{}", qbar_d / qbar);
+    assert!((eas_d / eas - 1.1f64.sqrt()).abs() < 1e-14, "{}", eas_d / eas);
 }

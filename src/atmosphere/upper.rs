@@ -147,8 +147,16 @@ fn gravity(z: f64) -> f64 {
     G0 * r * r
 }
 
-/// d ln nᵢ/dZ (1/km) for N₂, O, O₂, Ar and He at `z` (km) with densities `n` (1/m³).
-fn slopes(z: f64, n: &[f64; 5]) -> [f64; 5] {
+/// The altitude (km) where the Standard stops treating the air as mixed: below it N₂'s
+/// weight and the eddy term's are M0, above they are the gases' own. ln nᵢ is continuous
+/// there and its slope is not.
+const Z_MIXED: f64 = 100.0;
+
+/// d ln nᵢ/dZ (1/km) for N₂, O, O₂, Ar and He at `z` (km) with densities `n` (1/m³), in the
+/// mixed region's form (`mixed`, below [`Z_MIXED`]) or the diffusive one's. The caller says
+/// which, so that both one-sided slopes at 100 km can be had, and every stage of a step that
+/// ends at 100 km stays on the side the step is on.
+fn slopes(z: f64, n: &[f64; 5], mixed: bool) -> [f64; 5] {
     let (t, dt) = temperature(z);
     let g = gravity(z);
     let k = eddy(z);
@@ -159,7 +167,7 @@ fn slopes(z: f64, n: &[f64; 5]) -> [f64; 5] {
     let major_m =
         (n[N2] * MOLECULAR_WEIGHT[N2] + n[O] * MOLECULAR_WEIGHT[O] + n[O2] * MOLECULAR_WEIGHT[O2]) / major;
     let mut out = [0.0; 5];
-    out[N2] = -(dt / t + per_km(if z < 100.0 { M0 } else { MOLECULAR_WEIGHT[N2] }));
+    out[N2] = -(dt / t + per_km(if mixed { M0 } else { MOLECULAR_WEIGHT[N2] }));
     for i in [O, O2, AR, HE] {
         let (background, background_m) = if i == O || i == O2 {
             (n[N2], MOLECULAR_WEIGHT[N2])
@@ -168,7 +176,7 @@ fn slopes(z: f64, n: &[f64; 5]) -> [f64; 5] {
         };
         // Eddy mixing carries the mixture's molecular weight: M0 where the air is mixed
         // (below 100 km), that of the gas diffused through above.
-        let mixed_m = if z < 100.0 { M0 } else { background_m };
+        let mixed_m = if mixed { M0 } else { background_m };
         let d = DIFFUSION_A[i] / background * f::pow(t / 273.15, DIFFUSION_B[i]);
         let (wd, wk) = (d / (d + k), k / (d + k));
         let (q, u, w, q2, u2, w2) = FLUX[i];
@@ -183,10 +191,13 @@ fn slopes(z: f64, n: &[f64; 5]) -> [f64; 5] {
     out
 }
 
-/// ln nᵢ and its slope at each whole kilometre from 86 km to 1000 km.
+/// ln nᵢ and its slope at each whole kilometre from 86 km to 1000 km: the slope above the
+/// node (`slope`, what the kilometre starting there uses) and below it (`slope_below`, what
+/// the kilometre ending there uses), different only at [`Z_MIXED`].
 struct Table {
     ln_n: Vec<[f64; SPECIES]>,
     slope: Vec<[f64; SPECIES]>,
+    slope_below: Vec<[f64; SPECIES]>,
 }
 
 /// The integration, done once.
@@ -200,17 +211,20 @@ fn build() -> Table {
     let per_node = (1.0 / STEP + 0.5) as usize;
     let mut ln_n = vec![[0.0; SPECIES]; nodes];
     let mut slope = vec![[0.0; SPECIES]; nodes];
+    let mut slope_below = vec![[0.0; SPECIES]; nodes];
     // N₂, O, O₂, Ar and He upward from 86 km, as ln n (RK4 on d ln n/dZ).
     let mut y: [f64; 5] = AT_86_KM.map(f::log);
     let dens = |y: &[f64; 5]| y.map(f::exp);
     for k in 0..nodes {
         let z = Z7 + k as f64;
-        let s = slopes(z, &dens(&y));
         ln_n[k][..5].copy_from_slice(&y);
-        slope[k][..5].copy_from_slice(&s);
+        slope[k][..5].copy_from_slice(&slopes(z, &dens(&y), z < Z_MIXED));
+        slope_below[k][..5].copy_from_slice(&slopes(z, &dens(&y), z <= Z_MIXED));
         if k + 1 == nodes {
             break;
         }
+        // The whole kilometre is on one side of 100 km (a node).
+        let mixed = z < Z_MIXED;
         for j in 0..per_node {
             let z0 = z + j as f64 * STEP;
             let add = |y: &[f64; 5], s: &[f64; 5], h: f64| {
@@ -220,17 +234,24 @@ fn build() -> Table {
                 }
                 o
             };
-            let k1 = slopes(z0, &dens(&y));
-            let k2 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k1, 0.5 * STEP)));
-            let k3 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k2, 0.5 * STEP)));
-            let k4 = slopes(z0 + STEP, &dens(&add(&y, &k3, STEP)));
+            let k1 = slopes(z0, &dens(&y), mixed);
+            let k2 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k1, 0.5 * STEP)), mixed);
+            let k3 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k2, 0.5 * STEP)), mixed);
+            let k4 = slopes(z0 + STEP, &dens(&add(&y, &k3, STEP)), mixed);
             for i in 0..5 {
                 y[i] += STEP / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
             }
         }
     }
     hydrogen(&mut ln_n, &mut slope);
-    Table { ln_n, slope }
+    for (below, above) in slope_below.iter_mut().zip(&slope) {
+        below[H] = above[H];
+    }
+    Table {
+        ln_n,
+        slope,
+        slope_below,
+    }
 }
 
 /// Atomic hydrogen, 150-1000 km. From 150 to 500 km the Standard's eq. 39, with the escape
@@ -331,7 +352,7 @@ pub fn number_densities(z: f64) -> [f64; SPECIES] {
         if y0 == f64::NEG_INFINITY {
             return 0.0; // no hydrogen below 150 km
         }
-        let (s0, s1) = (tab.slope[k][i], tab.slope[k + 1][i]);
+        let (s0, s1) = (tab.slope[k][i], tab.slope_below[k + 1][i]);
         f::exp(h00 * y0 + h10 * s0 + h01 * y1 + h11 * s1)
     })
 }
@@ -347,4 +368,50 @@ pub fn state(z_m: f64) -> (f64, f64, f64, f64) {
     let mass: f64 = n.iter().zip(MOLECULAR_WEIGHT).map(|(n, m)| n * m).sum::<f64>() / N_AVOGADRO;
     let pressure = total * K_BOLTZMANN * t;
     (t, pressure, mass, mass * N_AVOGADRO / total)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// ln nᵢ at `z` (km) integrated from the node below it as the table is built (RK4 at
+    /// [`STEP`]), the reference the interpolation is checked against.
+    fn integrated(z: f64) -> [f64; 5] {
+        let tab = table();
+        let k = (z - Z7) as usize;
+        let z_node = Z7 + k as f64;
+        let mut y: [f64; 5] = core::array::from_fn(|i| tab.ln_n[k][i]);
+        let dens = |y: &[f64; 5]| y.map(f::exp);
+        let add = |y: &[f64; 5], s: &[f64; 5], h: f64| core::array::from_fn(|i| y[i] + h * s[i]);
+        let steps = ((z - z_node) / STEP).round() as usize;
+        let mixed = z_node < Z_MIXED;
+        for j in 0..steps {
+            let z0 = z_node + j as f64 * STEP;
+            let k1 = slopes(z0, &dens(&y), mixed);
+            let k2 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k1, 0.5 * STEP)), mixed);
+            let k3 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k2, 0.5 * STEP)), mixed);
+            let k4 = slopes(z0 + STEP, &dens(&add(&y, &k3, STEP)), mixed);
+            for i in 0..5 {
+                y[i] += STEP / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+            }
+        }
+        y
+    }
+
+    /// Between the nodes the cubic Hermite reproduces the integration to 1e-5 in ln n (a
+    /// relative 1e-5 in each density, a fifth of the resolution of the five digits the
+    /// Standard prints, 5e-5 at worst; the largest, 7e-6, is O's at 88.5 km), on
+    /// both sides of 100 km, where the slope of ln n jumps: the kilometre below 100 km must
+    /// end on the slope from below (with the slope from above, N₂ is off by 7e-4 at 99.5 km).
+    #[test]
+    fn interpolation_between_nodes_follows_the_integration_across_100_km() {
+        for z in [88.5, 96.5, 99.25, 99.5, 99.75, 100.25, 100.5, 105.5, 130.5] {
+            let n = number_densities(z);
+            let y = integrated(z);
+            for i in 0..5 {
+                let off = (f::log(n[i]) - y[i]).abs();
+                assert!(off < 1e-5, "species {i} at {z} km: ln n off by {off:e}");
+            }
+        }
+    }
 }

@@ -172,7 +172,9 @@ pub struct Model {
     pub planet: Planet,
     /// The vehicle.
     pub vehicle: Box<Vehicle>,
-    /// Sea-level density of the atmosphere, for the equivalent airspeed, kg/m³.
+    /// The Standard's sea-level density, for the equivalent airspeed, kg/m³: EAS is defined
+    /// against this constant, not against the sea level of a dispersed atmosphere (whose
+    /// denser air must show in EAS as it does in the dynamic pressure).
     rho0: f64,
     /// Scratch for the vehicle-state derivatives when only outputs are wanted.
     scratch: Vec<f64>,
@@ -202,7 +204,7 @@ impl Model {
     /// Combine a planet and a vehicle.
     #[must_use]
     pub fn new(planet: Planet, vehicle: Vehicle) -> Self {
-        let rho0 = planet.atmosphere.air(0.0).density;
+        let rho0 = crate::atmosphere::us1976(0.0).density;
         let scratch = vec![0.0; vehicle.state_count()];
         Self {
             planet,

@@ -15,7 +15,10 @@ pub const WGS84_F: f64 = 1.0 / 298.257_223_563;
 pub const WGS84_OMEGA: f64 = 7.292_115e-5;
 /// WGS-84 gravitational parameter (with atmosphere), m³/s².
 pub const WGS84_GM: f64 = 3.986_004_418e14;
-/// Second zonal harmonic, √5 × 484.16685e-6 (the original WGS-84 C̄20).
+/// Second zonal harmonic, −√5·C̄2,0 with NIMA TR8350.2's C̄2,0 = −0.484166774985e-3 (Table
+/// 3.3; 1.0826298213e-3), to nine digits: with it the gravity the NASA tools print is
+/// reproduced to their 1e-8 ft/s² (`gravity::tests`); the original WGS-84's
+/// √5 × 484.16685e-6 = 1.08262998905e-3 misses three of those five values.
 pub const WGS84_J2: f64 = 1.082_629_82e-3;
 /// Radius of the round planet of NESC cases 4 and 5, m (20 902 254.53 ft).
 pub const ROUND_EARTH_R: f64 = 6_371_007.180_9;

@@ -67,19 +67,22 @@ pub fn dcm_b_from_ned(yaw: f64, pitch: f64, roll: f64) -> DMat3 {
 /// Euler 3-2-1 angles `(yaw, pitch, roll)` in radians of a DCM `C_b_from_ref`.
 ///
 /// Yaw and roll are in (-π, π], pitch in [-π/2, π/2]. Robust near ±90° pitch (no `asin`
-/// of a value slightly above 1); at exactly ±90° the split between yaw and roll is
-/// arbitrary, as it must be.
+/// of a value slightly above 1). At ±90° only yaw ∓ roll is defined: yaw is then read from
+/// the rounding left in the first row, and roll is taken from the matrix's second and third
+/// rows *given that yaw*, so the angles always rebuild the matrix.
 #[must_use]
 pub fn euler_321(c: &DMat3) -> (f64, f64, f64) {
     // glam is column-major: c.col(j)[i] is row i, column j.
-    let c11 = c.x_axis.x;
-    let c12 = c.y_axis.x;
-    let c13 = c.z_axis.x;
-    let c23 = c.z_axis.y;
-    let c33 = c.z_axis.z;
+    let (c11, c12, c13) = (c.x_axis.x, c.y_axis.x, c.z_axis.x);
+    let (c21, c22) = (c.x_axis.y, c.y_axis.y);
+    let (c31, c32) = (c.x_axis.z, c.y_axis.z);
+    let n = f::sqrt(c11 * c11 + c12 * c12);
     let yaw = f::atan2(c12, c11);
-    let pitch = f::atan2(-c13, f::sqrt(c11 * c11 + c12 * c12));
-    let roll = f::atan2(c23, c33);
+    let pitch = f::atan2(-c13, n);
+    // With (sψ, cψ) of that yaw, sψ·c31 − cψ·c32 = sin φ and cψ·c22 − sψ·c21 = cos φ for any
+    // pitch; atan2(c23, c33) would be atan2(sφ·cθ, cφ·cθ), rounding noise at cθ = 0.
+    let (sy, cy) = if n > 0.0 { (c12 / n, c11 / n) } else { (0.0, 1.0) };
+    let roll = f::atan2(sy * c31 - cy * c32, cy * c22 - sy * c21);
     (yaw, pitch, roll)
 }
 
@@ -156,6 +159,26 @@ mod tests {
                     assert!(close(p / DEG, pitch, 1e-9));
                     assert!(close(wrap_deg(r / DEG - roll), 0.0, 1e-9));
                 }
+            }
+        }
+    }
+
+    /// At and next to ±90° pitch yaw and roll are individually ill-defined, but the angles
+    /// must still describe the attitude: the matrix they rebuild is the one they came from,
+    /// after the rounding of a trip through a quaternion (as every attitude in a run takes).
+    #[test]
+    fn euler_angles_rebuild_the_attitude_at_gimbal_lock() {
+        for &pitch in &[90.0, -90.0, 89.999_999_9, -89.999_999_9] {
+            for &(yaw, roll) in &[(30.0, 10.0), (-120.0, 75.0), (0.0, -170.0), (179.0, 179.0)] {
+                let c0 = dcm_b_from_ned(yaw * DEG, pitch * DEG, roll * DEG);
+                let c = DMat3::from_quat(DQuat::from_mat3(&c0));
+                let (y, p, r) = euler_321(&c);
+                let rebuilt = dcm_b_from_ned(y, p, r);
+                let worst = (rebuilt - c)
+                    .to_cols_array()
+                    .iter()
+                    .fold(0.0_f64, |m, e| m.max(e.abs()));
+                assert!(worst < 1e-12, "{yaw} {pitch} {roll}: rebuilt off by {worst:e}");
             }
         }
     }
