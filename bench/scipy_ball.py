@@ -2,8 +2,9 @@
 with a quaternion, WGS-84 rotating Earth, J2 gravitation, U.S. 1976 density, drag on the
 air-relative velocity), written the way Python flight-dynamics codes are, in NumPy, and
 integrated with `scipy.integrate.solve_ivp` (RK45, the same Dormand-Prince 5(4) pair as
-aloft's DOPRI5, run with the same tolerances, maximum and first step) with outputs every
-0.1 s. The solve_ivp call is what is timed.
+aloft's DOPRI5, run with the same tolerances, maximum and first step) from the initial state
+aloft starts the workload from, with outputs at its output step (0.1 s). The solve_ivp call is
+what is timed; a run that does not reach the end fails the script.
 
 Prints one JSON object: the run times (s), the right-hand-side evaluations per run, and the
 geodetic altitude (ft) at the output times of the last run.
@@ -12,6 +13,7 @@ geodetic altitude (ft) at the output times of the last run.
 import argparse
 import json
 import math
+import sys
 import time
 
 import numpy as np
@@ -64,11 +66,11 @@ def height(x, y, z):
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("--cd", type=float, required=True)
-    p.add_argument("--alt-ft", type=float, required=True)
-    p.add_argument("--vn", type=float, default=0.0)
-    p.add_argument("--ve", type=float, default=0.0)
-    p.add_argument("--vd", type=float, default=0.0)
+    p.add_argument("--state", required=True,
+                   help="the initial state as aloft keeps it, 13 numbers, SI: ECI position, ECI velocity, "
+                        "the quaternion ECI-from-body (w, x, y, z), the body rate relative to inertial space")
     p.add_argument("--duration", type=float, required=True)
+    p.add_argument("--output-step", type=float, required=True)
     p.add_argument("--rtol", type=float, default=1e-12)
     p.add_argument("--atol", type=float, default=1e-12)
     p.add_argument("--max-step", type=float, default=np.inf)
@@ -109,18 +111,20 @@ def main():
         wdot = inertia_inv @ (-np.cross(w, inertia @ w))
         return np.concatenate([v, acc, qdot, wdot])
 
-    # Initial state at latitude 0, longitude 0 (ECI = ECEF at t = 0): NED (n, e, d) is ECEF (z, y, -x).
-    r0 = np.array([A + a.alt_ft * FT, 0.0, 0.0])
-    v_ned = np.array([a.vn, a.ve, a.vd]) * FT
-    v0 = np.array([-v_ned[2], v_ned[1], v_ned[0]]) + np.cross(omega, r0)
-    s0 = np.concatenate([r0, v0, [1.0, 0.0, 0.0, 0.0], omega])
-    t_eval = np.round(np.arange(0.0, a.duration + 1e-9, 0.1), 10)
+    s0 = np.array([float(v) for v in a.state.split(",")])
+    if s0.shape != (13,):
+        sys.exit(f"--state: 13 numbers expected, got {s0.shape[0]}")
+    samples = int(round(a.duration / a.output_step)) + 1
+    # k × step rounds past the duration at the end (300 × 0.1 = 30.000000000000004).
+    t_eval = np.minimum(np.round(np.arange(samples) * a.output_step, 10), a.duration)
     times = []
     for _ in range(a.runs):
         start = time.perf_counter()
         sol = solve_ivp(rhs, (0.0, a.duration), s0, method="RK45", t_eval=t_eval, rtol=a.rtol, atol=a.atol,
                         max_step=a.max_step, first_step=a.first_step)
         times.append(time.perf_counter() - start)
+        if not sol.success:
+            sys.exit(f"solve_ivp failed at t = {sol.t[-1] if len(sol.t) else 0.0} s: {sol.message}")
     alt = []
     for t, col in zip(sol.t, sol.y.T):
         c, sn = math.cos(OMEGA * t), math.sin(OMEGA * t)

@@ -20,21 +20,19 @@ const dir = dataDir(args.includes("--data") ? args[args.indexOf("--data") + 1] :
 const { workloads } = JSON.parse(readFileSync(path.join(here, "workloads.json"), "utf8"));
 
 const rows = [];
-const median = (xs) => xs.slice().sort((a, b) => a - b)[xs.length >> 1];
+// The median of an even count is the mean of the middle two.
+const median = (xs) => {
+  const t = xs.slice().sort((a, b) => a - b);
+  const m = t.length >> 1;
+  return t.length % 2 ? t[m] : 0.5 * (t[m - 1] + t[m]);
+};
 
-// Warm up: V8 first runs wasm with its baseline compiler and tiers up to the optimising one
-// in the background; a second of work first keeps that out of the figures.
-{
-  const w = workloads[0];
-  const s = caseScenario(w.case);
-  delete s.verification;
-  const files = caseModels(dir, w.case);
+// V8 first runs wasm with its baseline compiler and tiers each function up to the optimising
+// one in the background once it has run a while: every workload is run untimed first, for
+// at least `ms` milliseconds and three times, so that no figure includes that.
+function warmUp(run, ms = 200) {
   const start = performance.now();
-  while (performance.now() - start < 1000) {
-    const sim = new Simulation(s, files);
-    sim.run();
-    sim.free();
-  }
+  for (let k = 0; k < 3 || performance.now() - start < ms; k++) run();
 }
 
 function scenarioOf(w) {
@@ -45,9 +43,14 @@ function scenarioOf(w) {
   return s;
 }
 
-for (const w of workloads) {
+for (const [k, w] of workloads.entries()) {
   const s = scenarioOf(w);
   const files = caseModels(dir, w.case);
+  warmUp(() => {
+    const sim = new Simulation(s, files);
+    sim.run();
+    sim.free();
+  }, k === 0 ? 1000 : 200);
   const times = [];
   let sim;
   for (let r = 0; r < runs; r++) {
@@ -61,10 +64,14 @@ for (const w of workloads) {
   rows.push({
     workload: w.name, engine: "aloft-wasm", runs, min_s: Math.min(...times), median_s: median(times),
     steps_per_s: null, steps: null, rhs_evals: null, max_alt_err_ft: null,
-    // A workload that records no altitude (the state-only one) reports its speed only.
+    times_s: Array.from(sim.channel("time")),
+    // A workload that records no altitude (the state-only one) gives its ECI position, from
+    // which `aloft bench` computes the altitude as it does for the native run.
     ...(sim.channelNames().includes("altitudeMsl_ft")
-      ? { times_s: Array.from(sim.channel("time")), alt_ft: Array.from(sim.channel("altitudeMsl_ft")) }
-      : {}),
+      ? { alt_ft: Array.from(sim.channel("altitudeMsl_ft")) }
+      : sim.channelNames().includes("eiPosition_ft_X")
+        ? Object.fromEntries(["X", "Y", "Z"].map((a) => [`ei_${a.toLowerCase()}_ft`, Array.from(sim.channel(`eiPosition_ft_${a}`))]))
+        : {}),
   });
   sim.free();
 }
@@ -82,6 +89,14 @@ for (const [workload, tag] of [["sphere_rk4_120hz", ""], ["cannonball_rk4_120hz"
   const bare = [];
   const observed = [];
   const obs = new Float64Array(18);
+  warmUp(() => {
+    const a = new Simulation(s, files);
+    for (let i = 0; i < n; i++) {
+      a.step();
+      a.observe(obs);
+    }
+    a.free();
+  });
   for (let r = 0; r < runs; r++) {
     const a = new Simulation(s, files);
     let t0 = performance.now();
@@ -111,6 +126,11 @@ for (const [workload, tag] of [["sphere_rk4_120hz", ""], ["cannonball_rk4_120hz"
   const steps = 120;
   const batched = [];
   const separate = [];
+  warmUp(() => {
+    const batch = new Batch(s, files, 10);
+    for (let k = 0; k < steps; k++) batch.step();
+    batch.free();
+  });
   for (let r = 0; r < Math.min(runs, 3); r++) {
     const batch = new Batch(s, files, n);
     let t0 = performance.now();

@@ -488,6 +488,11 @@ fn bench_json_rows_have_the_documented_fields_and_count_the_work_exactly() {
         1,
         "--only keeps one workload, --native-only one engine: {rows:?}"
     );
+    assert_eq!(
+        v["skipped"],
+        serde_json::json!([]),
+        "--native-only asks for no other engine"
+    );
     let r = &rows[0];
     for key in [
         "workload",

@@ -330,3 +330,40 @@ fn inputs_set_between_steps_change_the_flight_and_unknown_ones_are_refused() {
     assert!(b.set_input("pilotControl_long", f64::NAN).is_err());
     assert_eq!(b.input("pilotControl_long"), Some(0.1));
 }
+
+/// A batch's controls start from what each simulation flies (the scenario's inputs, the
+/// trimmed ones, the loads), so a buffer read with `controls` and given back to
+/// `set_controls` changes nothing; a buffer of zeros would untrim the F-16.
+#[test]
+fn a_batch_reads_back_the_trimmed_controls_it_flies() {
+    use aloft::scenario::RecordSpec;
+    use aloft::sim::Batch;
+    let mut s = support::scenario("11");
+    s.record = RecordSpec::Off;
+    let mut batch = Batch::new(s.clone(), 2).unwrap();
+    let mut untouched = Batch::new(s, 2).unwrap();
+    let c = batch.control_len();
+    let mut controls = vec![f64::NAN; 2 * c];
+    batch.controls(&mut controls).unwrap();
+    let names = batch.control_names();
+    let at = |name: &str| controls[names.iter().position(|n| n == name).unwrap()];
+    let trim = batch.sim(0).trim().unwrap();
+    assert_eq!(at("vrsPositionOfCM"), 25.0);
+    let trimmed = trim
+        .values
+        .iter()
+        .find(|(n, _)| n == "trimmedPilotControl_throttle")
+        .unwrap()
+        .1;
+    assert_eq!(at("trimmedPilotControl_throttle"), trimmed);
+    assert!(at("trimmedPilotControl_throttle") > 0.1, "a trimmed throttle");
+    assert_eq!(controls[..c], controls[c..], "both start alike");
+    assert!(controls[c - 6..c].iter().all(|&l| l == 0.0), "no loads");
+    batch.set_controls(&controls).unwrap();
+    for _ in 0..200 {
+        batch.step();
+        untouched.step();
+    }
+    assert_eq!(batch.sim(1).state_vector(), untouched.sim(1).state_vector());
+    assert!(batch.controls(&mut controls[1..]).is_err());
+}

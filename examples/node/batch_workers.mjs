@@ -43,7 +43,10 @@ export function fly({ first, count, total, seconds, data }) {
   const [nc, no] = [controlNames.length, observationNames.length];
   const [stick, throttle] = ["pilotControl_long", "pilotControl_throttle"].map((n) => controlNames.indexOf(n));
   const [h, vDown, v] = ["altitude_m", "v_down_m_s", "airspeed_m_s"].map((n) => observationNames.indexOf(n));
+  // setControls sets every control: start from the ones each vehicle flies (its trimmed
+  // stick and throttle, its centre of mass, its switches), and change only stick and throttle.
   const controls = new Float64Array(count * nc);
+  batch.controls(controls);
   const observations = new Float64Array(count * no);
   batch.observe(observations);
   const trimSpeed = observations[v]; // every vehicle starts in the same trimmed flight

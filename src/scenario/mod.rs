@@ -192,7 +192,7 @@ pub struct Scenario {
     pub record: RecordSpec,
 }
 
-/// When a run stops before its duration (located within the step, to 1e-9 s).
+/// When a run stops before its duration (located within the step, to 1e-10 s).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct StopSpec {
     /// Ground contact: the height above the ellipsoid reaching this terrain elevation, m.

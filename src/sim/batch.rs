@@ -153,7 +153,37 @@ impl Batch {
         Ok(())
     }
 
+    /// Write every simulation's current controls into `out` (see the layout): its inputs as
+    /// the scenario, the trim, events and earlier calls left them, then the external loads.
+    /// Start a buffer for [`Batch::set_controls`] from this: that call sets *every* control,
+    /// so a buffer of zeros would also zero the trimmed inputs and the settings the scenario
+    /// gives (an F-16's centre of mass, its switches).
+    ///
+    /// # Errors
+    /// A buffer of the wrong length.
+    pub fn controls(&self, out: &mut [f64]) -> Result<()> {
+        let c = self.control_len();
+        if out.len() != c * self.sims.len() {
+            return Err(Error::Simulation(format!(
+                "batch controls: the buffer holds {} values, the controls are {} ({} simulations × {c})",
+                out.len(),
+                c * self.sims.len(),
+                self.sims.len(),
+            )));
+        }
+        for (sim, ctl) in self.sims.iter().zip(out.chunks_exact_mut(c)) {
+            let (inputs, loads) = ctl.split_at_mut(self.inputs);
+            inputs.copy_from_slice(sim.model().vehicle.input_values());
+            let d = sim.disturbance();
+            loads.copy_from_slice(&[
+                d.force.x, d.force.y, d.force.z, d.moment.x, d.moment.y, d.moment.z,
+            ]);
+        }
+        Ok(())
+    }
+
     /// Set every simulation's controls from `controls` (see the layout), all checked first.
+    /// Every control is set: start the buffer from [`Batch::controls`] to change only some.
     ///
     /// # Errors
     /// A buffer of the wrong length, or a value that is not finite (naming the simulation

@@ -18,7 +18,7 @@
 //! that uses the air going below −5 km (where the Standard Atmosphere ends), a full
 //! recorder, an adaptive integrator whose step underflows or that needs more than its
 //! `max_steps` to reach the next output. A condition's crossing is located inside the step,
-//! to 1e-9 s (on RK4 steps of the partial size, on Dormand–Prince's dense output), and the
+//! to 1e-10 s (on RK4 steps of the partial size, on Dormand–Prince's dense output), and the
 //! final sample is recorded at that time. Everything up to the stop is kept (time, state, recording); [`Simulation::stop`]
 //! says when and why, and further steps are refused until [`Simulation::reset`]. A stop by a
 //! condition is the run's normal end (the call that reached it returns `Ok`); the others are
@@ -954,7 +954,7 @@ impl Simulation {
     /// Locate the earliest of the conditions `fired` inside the step that took the state from
     /// `(t0, x0)` (whose values are `probe_values`) to a time `t1`: the conditions' values
     /// along the step come from `state_at(t)`. Returns the time, the condition and the state
-    /// there (holding, within 1e-9 s of the crossing).
+    /// there (holding, within 1e-10 s of the crossing).
     fn locate(
         &mut self,
         fired: &[usize],

@@ -112,7 +112,22 @@ impl JsBatch {
         Ok(())
     }
 
+    /// Write every simulation's current controls into a Float64Array of
+    /// `length × controlNames().length`: the inputs as the scenario, the trim, events and
+    /// earlier calls left them, then the external loads. Start a `setControls` buffer from
+    /// this: `setControls` sets every control, so zeros would also zero the trimmed inputs.
+    pub fn controls(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "Float64Array")] out: JsValue,
+    ) -> Result<(), JsError> {
+        let out: Float64Array = float64_array(&out, "controls: out")?;
+        self.inner.controls(&mut self.controls).map_err(js_error)?;
+        copy_into(&out, &self.controls, "controls")
+    }
+
     /// Set every simulation's controls from a Float64Array of `length × controlNames().length`.
+    /// Every control is set (the vehicle's inputs, trimmed ones included, and the loads):
+    /// start the buffer from `controls(out)` to change only some.
     #[wasm_bindgen(js_name = setControls)]
     pub fn set_controls(
         &mut self,

@@ -201,7 +201,7 @@ pub(super) fn case_from_js(
 impl JsSimulation {
     /// Start a scenario (the schema of the files in check_cases/). `files` gives the text of
     /// the DAVE-ML files its vehicle names, keyed by the reference exactly as the scenario
-    /// writes it (`{ "nesc:All_models/F16_aero.dml": text }`). Throws an `Error` that names
+    /// writes it (`{ "nesc:All_models/F16_package/F16_S119_source/F16_aero.dml": text }`). Throws an `Error` that names
     /// the field, file or line that is wrong.
     #[wasm_bindgen(constructor)]
     pub fn new(
@@ -248,7 +248,7 @@ impl JsSimulation {
     }
 
     /// Advance to time `t` (s), or until the run stops; errors as `step`, and a `t` before
-    /// the current time changes nothing.
+    /// the current time throws (nothing changes).
     #[wasm_bindgen(js_name = runUntil)]
     pub fn run_until(
         &mut self,

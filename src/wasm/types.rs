@@ -58,7 +58,7 @@ export type AeroSpec =
 
 /** One DAVE-ML model of a vehicle (AIAA S-119): aerodynamics, propulsion, mass properties or a control law. */
 export interface ModelSpec {
-  /** The file, by a reference the `files` argument maps to its text: "nesc:All_models/F16_aero.dml" (NASA's data folder), or any name of yours. */
+  /** The file, by a reference the `files` argument maps to its text: "nesc:All_models/F16_package/F16_S119_source/F16_aero.dml" (NASA's data folder), or any name of yours. */
   dml: string;
   /** Values for the model's constants (variables with an initialValue and no calculation), by varID, in the model's units. */
   constants?: Record<string, number>;
@@ -109,7 +109,7 @@ export interface TrimSpec {
   max_iterations?: number;
 }
 
-/** Stop conditions: ground contact and channels crossing values (located inside the step, to 1e-9 s). */
+/** Stop conditions: ground contact and channels crossing values (located inside the step, to 1e-10 s). */
 export interface StopSpec {
   /** true, false, or the terrain's height above the ellipsoid. */
   ground?: boolean | { elevation: Quantity };

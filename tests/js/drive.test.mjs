@@ -211,7 +211,14 @@ test("a batch steps its simulations as if each were alone", () => {
   assert.deepEqual(batch.controlNames(), ["force_x_n", "force_y_n", "force_z_n", "moment_l_n_m", "moment_m_n_m", "moment_n_n_m"]);
   const controls = new Float64Array(8 * c);
   for (let i = 0; i < 8; i++) controls[i * c] = i; // a push along body x for each
+  const before = new Float64Array(8 * c).fill(NaN);
+  batch.controls(before);
+  assert.deepEqual(before, new Float64Array(8 * c), "no loads at the start");
   batch.setControls(controls);
+  const back = new Float64Array(8 * c);
+  batch.controls(back);
+  assert.deepEqual(back, controls);
+  assert.throws(() => batch.controls(new Float64Array(3)), /controls: the array holds 3 values, 48 are needed/);
   for (let k = 0; k < 100; k++) batch.step();
   const o = batch.observationNames().length;
   const obs = new Float64Array(8 * o);

@@ -72,6 +72,35 @@ pub struct Row {
     pub steps: u64,
     pub rhs_evals: u64,
     pub max_alt_err_ft: Option<f64>,
+    /// JSBSim only: the fastest run of its timed loop with `run()` replaced by a call that
+    /// does nothing (`get_sim_time()`), the Python driving inside its time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub python_loop_s: Option<f64>,
+}
+
+/// An engine the report leaves out, and why.
+#[derive(Serialize, Clone, Debug)]
+pub struct Skipped {
+    pub engine: String,
+    pub reason: String,
+}
+
+/// The fastest and the median of run times (the median of an even count is the mean of the
+/// middle two).
+#[must_use]
+pub fn min_median(times: &[f64]) -> (f64, f64) {
+    let mut t = times.to_vec();
+    t.sort_by(f64::total_cmp);
+    let n = t.len();
+    if n == 0 {
+        return (f64::NAN, f64::NAN);
+    }
+    let median = if n % 2 == 1 {
+        t[n / 2]
+    } else {
+        0.5 * (t[n / 2 - 1] + t[n / 2])
+    };
+    (t[0], median)
 }
 
 /// The largest distance of `alt_ft` (at `times`) from the median of NASA's tools for case
@@ -114,17 +143,22 @@ pub fn altitude_ft(sim: &Simulation) -> Result<Vec<f64>, String> {
         c("eiPosition_ft_Y")?,
         c("eiPosition_ft_Z")?,
     );
-    let shape = &sim.scenario().planet.shape;
+    Ok(altitude_from_eci_ft(
+        &sim.scenario().planet.shape,
+        rec.time(),
+        [x, y, z],
+    ))
+}
+
+/// The geodetic altitude (ft) of ECI positions (ft) at `times`.
+fn altitude_from_eci_ft(shape: &aloft::earth::Ellipsoid, times: &[f64], [x, y, z]: [&[f64]; 3]) -> Vec<f64> {
     let ft = aloft::units::FT;
-    Ok((0..rec.len())
+    (0..times.len().min(x.len()).min(y.len()).min(z.len()))
         .map(|i| {
             let p_eci = aloft::math::DVec3::new(x[i], y[i], z[i]) * ft;
-            shape
-                .to_geodetic(shape.c_ecef_from_eci(rec.time()[i]) * p_eci)
-                .alt
-                / ft
+            shape.to_geodetic(shape.c_ecef_from_eci(times[i]) * p_eci).alt / ft
         })
-        .collect())
+        .collect()
 }
 
 /// Time `runs` runs of `scenario` to its duration (a fresh simulation each time, its
@@ -142,19 +176,20 @@ pub fn run_native(name: &str, scenario: &Scenario, runs: usize) -> Result<(Row, 
         last = Some((sim, evals));
     }
     let (sim, evals) = last.ok_or("no runs")?;
-    times.sort_by(f64::total_cmp);
+    let (min_s, median_s) = min_median(&times);
     let steps = sim.steps_taken();
     Ok((
         Row {
             workload: name.to_string(),
             engine: "aloft-native".into(),
             runs,
-            min_s: times[0],
-            median_s: times[times.len() / 2],
-            steps_per_s: steps as f64 / times[0],
+            min_s,
+            median_s,
+            steps_per_s: steps as f64 / min_s,
             steps,
             rhs_evals: evals,
             max_alt_err_ft: None,
+            python_loop_s: None,
         },
         sim,
     ))
@@ -178,10 +213,18 @@ fn note(o: &Options, msg: &str) {
 }
 
 /// Every row: aloft natively, in wasm (when the package is built), and the baselines (when
-/// Python can be had).
-pub fn run_all(root: &Path, o: &Options) -> Result<Vec<Row>, String> {
+/// Python can be had); the engines left out, with the reason.
+pub fn run_all(root: &Path, o: &Options) -> Result<(Vec<Row>, Vec<Skipped>), String> {
     let files = data::ModelFiles::new(&o.nesc, Path::new("."));
     let mut rows = Vec::new();
+    let mut skipped = Vec::new();
+    let mut skip = |engine: &str, reason: String| {
+        note(o, &format!("no {engine} rows: {reason}"));
+        skipped.push(Skipped {
+            engine: engine.into(),
+            reason,
+        });
+    };
     let list = workloads(root)?;
     if let Some(unknown) = o.only.iter().find(|n| !list.iter().any(|w| &w.name == *n)) {
         let names: Vec<&str> = list.iter().map(|w| w.name.as_str()).collect();
@@ -215,12 +258,19 @@ pub fn run_all(root: &Path, o: &Options) -> Result<Vec<Row>, String> {
         match wasm_rows(root, o) {
             Ok(mut wasm) => {
                 for r in &mut wasm {
-                    if let (Some(w), Some(t), Some(a)) = (
-                        list.iter().find(|w| w.name == r.row.workload && w.nasa),
-                        &r.times_s,
-                        &r.alt_ft,
-                    ) {
-                        r.row.max_alt_err_ft = nasa_alt_error(&o.nesc, &w.case, t, a)?;
+                    let nasa = list.iter().find(|w| w.name == r.row.workload && w.nasa);
+                    if let (Some(w), Some(t)) = (nasa, &r.times_s) {
+                        let alt = match (&r.alt_ft, &r.ei_position_ft) {
+                            (Some(a), _) => Some(a.clone()),
+                            (None, Some([x, y, z])) => {
+                                let shape = scenario(w, &files)?.planet.shape;
+                                Some(altitude_from_eci_ft(&shape, t, [x, y, z]))
+                            }
+                            (None, None) => None,
+                        };
+                        if let Some(a) = alt {
+                            r.row.max_alt_err_ft = nasa_alt_error(&o.nesc, &w.case, t, &a)?;
+                        }
                     }
                     if let Some(native) = rows
                         .iter()
@@ -233,7 +283,7 @@ pub fn run_all(root: &Path, o: &Options) -> Result<Vec<Row>, String> {
                 }
                 rows.extend(wasm.into_iter().map(|r| r.row).filter(|r| wanted(&r.workload)));
             }
-            Err(e) => note(o, &format!("no wasm rows: {e}")),
+            Err(e) => skip("aloft-wasm", e),
         }
     }
     if o.baselines {
@@ -243,10 +293,13 @@ pub fn run_all(root: &Path, o: &Options) -> Result<Vec<Row>, String> {
                     .into_iter()
                     .filter(|r| wanted(&r.workload)),
             ),
-            Err(e) => note(o, &format!("no JSBSim or SciPy rows: {e}")),
+            Err(e) => {
+                skip("jsbsim", e.clone());
+                skip("scipy", e);
+            }
         }
     }
-    Ok(rows)
+    Ok((rows, skipped))
 }
 
 /// Spheres at 120 Hz natively, recording nothing: one sphere stepped 3600 times (the
@@ -292,18 +345,19 @@ fn native_batch(s: &Scenario, runs: usize) -> Result<Vec<Row>, String> {
         ("batch_100_spheres_10s", hundred, 120_000),
     ]
     .into_iter()
-    .map(|(name, mut t, steps)| {
-        t.sort_by(f64::total_cmp);
+    .map(|(name, t, steps)| {
+        let (min_s, median_s) = min_median(&t);
         Row {
             workload: name.into(),
             engine: "aloft-native".into(),
             runs: t.len(),
-            min_s: t[0],
-            median_s: t[t.len() / 2],
-            steps_per_s: steps as f64 / t[0],
+            min_s,
+            median_s,
+            steps_per_s: steps as f64 / min_s,
             steps,
             rhs_evals: 4 * steps,
             max_alt_err_ft: None,
+            python_loop_s: None,
         }
     })
     .collect())
@@ -333,17 +387,18 @@ fn daveml_eval(nesc: &Path, runs: usize) -> Result<Row, String> {
         std::hint::black_box(&values);
         times.push(t0.elapsed().as_secs_f64());
     }
-    times.sort_by(f64::total_cmp);
+    let (min_s, median_s) = min_median(&times);
     Ok(Row {
         workload: "daveml_f16_aero_eval".into(),
         engine: "aloft-native".into(),
         runs,
-        min_s: times[0] / n as f64,
-        median_s: times[runs / 2] / n as f64,
-        steps_per_s: n as f64 / times[0],
+        min_s: min_s / n as f64,
+        median_s: median_s / n as f64,
+        steps_per_s: n as f64 / min_s,
         steps: 1,
         rhs_evals: 0,
         max_alt_err_ft: None,
+        python_loop_s: None,
     })
 }
 
@@ -352,6 +407,8 @@ struct WasmRow {
     row: Row,
     times_s: Option<Vec<f64>>,
     alt_ft: Option<Vec<f64>>,
+    /// The ECI position (ft) of a workload that records no altitude.
+    ei_position_ft: Option<[Vec<f64>; 3]>,
 }
 
 fn wasm_rows(root: &Path, o: &Options) -> Result<Vec<WasmRow>, String> {
@@ -393,56 +450,99 @@ fn wasm_rows(root: &Path, o: &Options) -> Result<Vec<WasmRow>, String> {
                     steps: r["steps"].as_u64().unwrap_or(0),
                     rhs_evals: r["rhs_evals"].as_u64().unwrap_or(0),
                     max_alt_err_ft: None,
+                    python_loop_s: None,
                 },
                 times_s: series("times_s"),
                 alt_ft: series("alt_ft"),
+                ei_position_ft: match (series("ei_x_ft"), series("ei_y_ft"), series("ei_z_ft")) {
+                    (Some(x), Some(y), Some(z)) => Some([x, y, z]),
+                    _ => None,
+                },
             }
         })
         .collect())
 }
 
-/// The Python with `jsbsim`, `numpy` and `scipy` in `target/bench-venv`, set up from PyPI
-/// when missing.
+/// The baselines' Python packages, at the versions BENCHMARKS.md reports.
+const PYTHON_PACKAGES: [(&str, &str); 3] = [("jsbsim", "1.3.3"), ("numpy", "2.4.6"), ("scipy", "1.17.1")];
+
+/// The Python with `jsbsim`, `numpy` and `scipy` (at [`PYTHON_PACKAGES`]' versions) in
+/// `target/bench-venv`, set up from PyPI when missing or at other versions.
 fn python(root: &Path, o: &Options) -> Result<std::path::PathBuf, String> {
     let venv = root.join("target/bench-venv");
     let py = venv.join("bin/python");
+    let check = PYTHON_PACKAGES
+        .iter()
+        .map(|(name, version)| {
+            format!("import {name}; assert {name}.__version__ == '{version}', {name}.__version__")
+        })
+        .collect::<Vec<_>>()
+        .join("; ");
     let ready = |py: &Path| {
         std::process::Command::new(py)
-            .args(["-c", "import jsbsim, numpy, scipy"])
+            .args(["-c", &check])
             .output()
             .is_ok_and(|o| o.status.success())
     };
     if ready(&py) {
         return Ok(py);
     }
-    note(o, "setting up target/bench-venv (jsbsim, numpy, scipy from PyPI)");
-    let run = |cmd: &mut std::process::Command| -> Result<(), String> {
-        let out = cmd.output().map_err(|e| e.to_string())?;
+    let pins: Vec<String> = PYTHON_PACKAGES.iter().map(|(n, v)| format!("{n}=={v}")).collect();
+    note(
+        o,
+        &format!("setting up target/bench-venv ({} from PyPI)", pins.join(", ")),
+    );
+    let run = |program: &str, cmd: &mut std::process::Command| -> Result<(), String> {
+        let out = cmd.output().map_err(|e| format!("{program}: {e}"))?;
         if out.status.success() {
             Ok(())
         } else {
-            Err(String::from_utf8_lossy(&out.stderr).into_owned())
+            Err(format!(
+                "{program} failed (offline? `aloft bench --no-baselines` leaves JSBSim and SciPy out): {}",
+                String::from_utf8_lossy(&out.stderr).trim()
+            ))
         }
     };
-    run(std::process::Command::new("python3")
-        .args(["-m", "venv"])
-        .arg(&venv))?;
-    run(std::process::Command::new(venv.join("bin/pip")).args([
-        "install",
-        "--quiet",
-        "jsbsim==1.3.3",
-        "numpy",
-        "scipy",
-    ]))?;
+    run(
+        "python3 -m venv",
+        std::process::Command::new("python3")
+            .args(["-m", "venv", "--clear"])
+            .arg(&venv),
+    )?;
+    run(
+        "pip install",
+        std::process::Command::new(venv.join("bin/pip"))
+            .args(["install", "--quiet", "--timeout", "10", "--retries", "1"])
+            .args(&pins),
+    )?;
     if ready(&py) {
         Ok(py)
     } else {
-        Err("jsbsim, numpy or scipy did not install".into())
+        Err(format!(
+            "{} did not install in target/bench-venv",
+            pins.join(", ")
+        ))
     }
 }
 
+/// The vehicle constants of NASA's sphere the baseline scripts build in (CASES.md 3.0): the
+/// drag coefficient each case gives it (01 flies without drag).
+fn baseline_vehicle(case: &str) -> Option<(&'static str, f64)> {
+    match case {
+        "01" => Some(("ball", 0.0)),
+        "09" => Some(("cannonball", 0.1)),
+        _ => None,
+    }
+}
+
+/// A number as an argument that reads back to the same double.
+fn arg(x: f64) -> String {
+    format!("{x:?}")
+}
+
 /// The JSBSim rows (the 120 Hz workloads) and the SciPy rows (the adaptive ones), for the
-/// sphere (case 01) and the cannonball (case 09).
+/// sphere (case 01) and the cannonball (case 09), started from the workload's own initial
+/// state and flown for its duration with its output step.
 fn baseline_rows(
     root: &Path,
     o: &Options,
@@ -450,106 +550,134 @@ fn baseline_rows(
     list: &[Workload],
     files: &dyn Files,
 ) -> Result<Vec<Row>, String> {
-    // Initial conditions of the two cases, as the scripts take them (ft, ft/s).
-    let cases = [
-        ("01", "ball", 0.0, "30000", ["0", "0", "0"]),
-        ("09", "cannonball", 0.1, "0", ["0", "1000", "-1000"]),
-    ];
+    use aloft::math::{dcm_b_from_ned, DQuat, DVec3};
+    let ft = aloft::units::FT;
     let mut rows = Vec::new();
     for w in list {
-        let Some(&(id, model, cd, alt, v)) = cases.iter().find(|c| c.0 == w.case) else {
+        let Some((model, cd)) = baseline_vehicle(&w.case) else {
             continue;
         };
-        let rk4 = w.integrator.as_ref().is_some_and(|i| i["method"] == "rk4");
-        let (engine, mut cmd) = if rk4 {
-            let step = w
-                .integrator
-                .as_ref()
-                .and_then(|i| i["step"].as_f64())
-                .ok_or("a numeric RK4 step")?;
-            let steps = (30.0 / step).round() as u64;
-            let mut c = std::process::Command::new(py);
-            c.arg(root.join("bench/jsbsim_ball.py"))
-                .args([
-                    "--model", model, "--alt-ft", alt, "--vn", v[0], "--ve", v[1], "--vd", v[2], "--psi",
-                    "90",
-                ])
-                .args(["--dt", &step.to_string(), "--steps", &steps.to_string()])
-                .args([
-                    "--record-every",
-                    &((0.1 / step).round() as u64).to_string(),
-                    "--runs",
-                    &o.runs.to_string(),
-                ]);
-            ("jsbsim", c)
-        } else {
-            // The same Dormand-Prince pair at the same settings as aloft's workload.
-            let s = scenario(w, files).ok();
-            let Some(aloft::scenario::IntegratorSpec::DormandPrince(tol)) = s.map(|s| s.integrator) else {
-                return Err(format!("workload {}: a dopri5 workload for SciPy", w.name));
-            };
-            let mut c = std::process::Command::new(py);
-            c.arg(root.join("bench/scipy_ball.py"))
-                .args([
-                    "--cd",
-                    &cd.to_string(),
-                    "--alt-ft",
-                    alt,
-                    "--vn",
-                    v[0],
-                    "--ve",
-                    v[1],
-                    "--vd",
-                    v[2],
-                ])
-                .args(["--rtol", &tol.rtol.to_string(), "--atol", &tol.atol.to_string()])
-                .args([
-                    "--max-step",
-                    &tol.max_step.to_string(),
-                    "--first-step",
-                    &tol.initial_step.to_string(),
-                ])
-                .args(["--duration", "30", "--runs", &o.runs.to_string()]);
-            ("scipy", c)
+        let s = scenario(w, files)?;
+        let (duration, output_step) = (s.duration, s.output_step);
+        let samples = (duration / output_step).round() as usize + 1;
+        let (engine, mut cmd) = match s.integrator {
+            aloft::scenario::IntegratorSpec::Rk4 { step } => {
+                let ic = s.initial;
+                let g = ic.position;
+                let c_b_from_ned = dcm_b_from_ned(ic.euler.x, ic.euler.y, ic.euler.z);
+                let v_b = c_b_from_ned * ic.v_ned / ft;
+                // Body rates relative to the Earth (JSBSim's ic/p-rad_sec, ...) from the state.
+                let sim = Simulation::new(s.clone()).map_err(|e| e.to_string())?;
+                let x = sim.state_vector();
+                let q = DQuat::from_xyzw(x[7], x[8], x[9], x[6]);
+                let w_b_e = DVec3::new(x[10], x[11], x[12]) - q.inverse() * s.planet.shape.omega_vec();
+                let deg = aloft::units::DEG;
+                let mut c = std::process::Command::new(py);
+                c.arg(root.join("bench/jsbsim_ball.py"))
+                    .arg(format!("--model={model}"));
+                // `--name=value`: a negative value after a space would read as an option.
+                for (name, v) in [
+                    ("lat-deg", g.lat / deg),
+                    ("lon-deg", g.lon / deg),
+                    ("alt-ft", g.alt / ft),
+                    ("u", v_b.x),
+                    ("v", v_b.y),
+                    ("w", v_b.z),
+                    ("psi", ic.euler.x / deg),
+                    ("theta", ic.euler.y / deg),
+                    ("phi", ic.euler.z / deg),
+                    ("p", w_b_e.x),
+                    ("q", w_b_e.y),
+                    ("r", w_b_e.z),
+                    ("dt", step),
+                ] {
+                    c.arg(format!("--{name}={}", arg(v)));
+                }
+                c.arg(format!("--steps={}", (duration / step).round() as u64))
+                    .arg(format!("--record-every={}", (output_step / step).round() as u64))
+                    .arg(format!("--runs={}", o.runs));
+                ("jsbsim", c)
+            }
+            aloft::scenario::IntegratorSpec::DormandPrince(tol) => {
+                // The same Dormand-Prince pair at the same settings, from the same state.
+                let sim = Simulation::new(s.clone()).map_err(|e| e.to_string())?;
+                let state: Vec<String> = sim.state_vector()[..13].iter().map(|&v| arg(v)).collect();
+                let mut c = std::process::Command::new(py);
+                c.arg(root.join("bench/scipy_ball.py"));
+                for (name, v) in [
+                    ("cd", cd),
+                    ("rtol", tol.rtol),
+                    ("atol", tol.atol),
+                    ("max-step", tol.max_step),
+                    ("first-step", tol.initial_step),
+                    ("duration", duration),
+                    ("output-step", output_step),
+                ] {
+                    c.arg(format!("--{name}={}", arg(v)));
+                }
+                c.arg(format!("--state={}", state.join(",")))
+                    .arg(format!("--runs={}", o.runs));
+                ("scipy", c)
+            }
         };
         note(o, &format!("{} with {engine}", w.name));
-        let out = cmd.output().map_err(|e| format!("{engine}: {e}"))?;
+        let fail = |what: String| format!("{engine} on {}: {what}", w.name);
+        let out = cmd.output().map_err(|e| fail(format!("{}: {e}", py.display())))?;
         if !out.status.success() {
-            return Err(format!("{engine}: {}", String::from_utf8_lossy(&out.stderr)));
+            return Err(fail(String::from_utf8_lossy(&out.stderr).trim().to_string()));
         }
         let text = String::from_utf8_lossy(&out.stdout);
         let last = text
             .lines()
             .rev()
             .find(|l| l.starts_with('{'))
-            .ok_or(format!("{engine}: no result"))?;
-        let r: Value = serde_json::from_str(last).map_err(|e| format!("{engine}: {e}"))?;
-        let mut times: Vec<f64> = r["times"]
-            .as_array()
-            .ok_or("no times")?
-            .iter()
-            .filter_map(Value::as_f64)
-            .collect();
-        times.sort_by(f64::total_cmp);
-        let alt_ft: Vec<f64> = r["alt_ft"]
-            .as_array()
-            .ok_or("no altitudes")?
-            .iter()
-            .filter_map(Value::as_f64)
-            .collect();
-        let grid: Vec<f64> = (0..alt_ft.len()).map(|k| k as f64 * 0.1).collect();
-        let steps = r["steps"].as_u64().unwrap_or(0);
+            .ok_or_else(|| fail("no result".into()))?;
+        let r: Value = serde_json::from_str(last).map_err(|e| fail(e.to_string()))?;
+        let numbers = |k: &str| -> Result<Vec<f64>, String> {
+            r[k].as_array()
+                .ok_or_else(|| fail(format!("no {k}")))?
+                .iter()
+                .map(|v| {
+                    v.as_f64()
+                        .ok_or_else(|| fail(format!("a {k} value that is not a number")))
+                })
+                .collect()
+        };
+        let count = |k: &str| r[k].as_u64().ok_or_else(|| fail(format!("no {k}")));
+        let times = numbers("times")?;
+        let alt_ft = numbers("alt_ft")?;
+        // A baseline that stopped early must not show as a fast row.
+        if times.len() != o.runs || alt_ft.len() != samples {
+            return Err(fail(format!(
+                "{} runs and {} altitudes, {} and {samples} expected",
+                times.len(),
+                alt_ft.len(),
+                o.runs
+            )));
+        }
+        let grid: Vec<f64> = (0..samples).map(|k| k as f64 * output_step).collect();
+        let steps = count("steps")?;
+        let (min_s, median_s) = min_median(&times);
         rows.push(Row {
             workload: w.name.clone(),
             engine: engine.into(),
             runs: times.len(),
-            min_s: times[0],
-            median_s: times[times.len() / 2],
-            steps_per_s: steps as f64 / times[0],
+            min_s,
+            median_s,
+            steps_per_s: steps as f64 / min_s,
             steps,
             // JSBSim evaluates its models once per frame (its integrators are multistep).
-            rhs_evals: r["rhs_evals"].as_u64().unwrap_or(steps),
-            max_alt_err_ft: nasa_alt_error(&o.nesc, id, &grid, &alt_ft)?,
+            rhs_evals: if engine == "jsbsim" {
+                steps
+            } else {
+                count("rhs_evals")?
+            },
+            max_alt_err_ft: nasa_alt_error(&o.nesc, &w.case, &grid, &alt_ft)?,
+            python_loop_s: if engine == "jsbsim" {
+                Some(min_median(&numbers("loop_times")?).0)
+            } else {
+                None
+            },
         });
     }
     Ok(rows)
@@ -558,7 +686,7 @@ fn baseline_rows(
 /// The report as text: each workload's engines with their ratio to aloft natively, then the
 /// targets of the benchmark, each with what was measured.
 #[must_use]
-pub fn to_text(rows: &[Row]) -> String {
+pub fn to_text(rows: &[Row], skipped: &[Skipped]) -> String {
     use std::fmt::Write as _;
     let mut s = String::new();
     let find = |w: &str, e: &str| rows.iter().find(|r| r.workload == w && r.engine == e);
@@ -674,5 +802,31 @@ pub fn to_text(rows: &[Row]) -> String {
             "  (for comparison: native / SciPy with aloft recording every channel, SciPy the state: {v:.2}x)"
         );
     }
+    for r in rows {
+        if let Some(loop_s) = r.python_loop_s {
+            let _ = writeln!(
+                s,
+                "  ({}: JSBSim's timed Python loop without run() takes {:.3} ms of its {:.3} ms)",
+                r.workload,
+                loop_s * 1e3,
+                r.min_s * 1e3
+            );
+        }
+    }
+    for k in skipped {
+        let _ = writeln!(s, "  left out: {}: {}", k.engine, k.reason);
+    }
     s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_median_of_an_even_count_is_the_mean_of_the_middle_two() {
+        assert_eq!(min_median(&[3.0, 1.0, 4.0, 2.0]), (1.0, 2.5));
+        assert_eq!(min_median(&[5.0, 1.0, 3.0]), (1.0, 3.0));
+        assert_eq!(min_median(&[2.0, 7.0]), (2.0, 4.5));
+    }
 }

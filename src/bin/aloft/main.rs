@@ -505,11 +505,14 @@ fn bench_command(args: &[String]) -> Result<ExitCode, Failure> {
         baselines,
         verbose: true,
     };
-    let rows = bench::run_all(root, &options)?;
+    let (rows, skipped) = bench::run_all(root, &options)?;
     if json {
-        emit(&format!("{}\n", serde_json::json!({ "rows": rows })))?;
+        emit(&format!(
+            "{}\n",
+            serde_json::json!({ "rows": rows, "skipped": skipped })
+        ))?;
     } else {
-        emit(&bench::to_text(&rows))?;
+        emit(&bench::to_text(&rows, &skipped))?;
     }
     Ok(ExitCode::SUCCESS)
 }
