@@ -141,12 +141,19 @@ fn a_case_without_data_says_so_and_nothing_compared_is_not_verified() {
         "{}",
         stdout(&o)
     );
-    // Files under names that are not NASA's are not compared.
-    let case = dir.join("Atmospheric_checkcases/Atmos_01_DroppedSphere");
+    // Files under names that are not NASA's are not compared: in the folder of case 03,
+    // which pins nothing and so would use any file of its own, `sim_01.csv` is not one.
+    let folder = aloft::check::case_spec("03").unwrap().folder;
+    let case = dir.join("Atmospheric_checkcases").join(folder);
     std::fs::create_dir_all(&case).unwrap();
     std::fs::write(case.join("sim_01.csv"), "time,altitudeMsl_ft\n0,30000\n").unwrap();
-    let o = aloft(&["verify", "--data", dir.to_str().unwrap(), "--case", "01"]);
+    let o = aloft(&["verify", "--data", dir.to_str().unwrap(), "--case", "03"]);
     assert_eq!(o.status.code(), Some(1));
+    let text = stdout(&o);
+    assert!(
+        text.contains("NO DATA") && text.contains("NOTHING COMPARED"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -514,11 +521,26 @@ fn bench_json_rows_have_the_documented_fields_and_count_the_work_exactly() {
     assert!(
         r["min_s"].as_f64().unwrap() > 0.0 && r["median_s"].as_f64().unwrap() >= r["min_s"].as_f64().unwrap()
     );
-    // A NASA workload carries its accuracy against the median of NASA's tools.
+    // A NASA workload carries its accuracy against the median of NASA's tools: aloft is
+    // nearer that median than the farthest tool is (the altitude's `envelope` in case 01's
+    // verification report), as the verification finds with the case's own integrator.
     let err = r["max_alt_err_ft"]
         .as_f64()
         .expect("an error figure for a NASA workload");
-    assert!(err.is_finite() && err >= 0.0);
+    let o = aloft(&["verify", "--case", "01", "--json"]);
+    let report: serde_json::Value = serde_json::from_str(stdout(&o).trim()).expect("a JSON report");
+    let altitude = report["cases"][0]["channels"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|c| c["name"] == "altitudeMsl_ft")
+        .expect("case 01 compares the altitude")
+        .clone();
+    let envelope = altitude["envelope"].as_f64().unwrap();
+    assert!(
+        err.is_finite() && err > 0.0 && err < envelope,
+        "aloft's altitude {err} ft from NASA's median, the farthest tool {envelope} ft"
+    );
 }
 
 #[test]

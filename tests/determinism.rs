@@ -3,7 +3,8 @@
 //! here natively and by `tests/wasm.rs` inside wasm, so native and wasm agree bit for bit.
 //!
 //! After an intended change of the numbers, regenerate the file with
-//! `UPDATE_GOLDEN=1 cargo test --test determinism` and say why in the commit.
+//! `UPDATE_GOLDEN=1 cargo test --test determinism` (the run then fails, saying so), review
+//! the diff, say why in the commit, and run the tests again.
 
 use std::collections::BTreeMap;
 
@@ -30,10 +31,8 @@ fn digests() -> BTreeMap<String, String> {
 #[test]
 fn regress_every_case_matches_its_golden_digest() {
     let now = digests();
+    support::update_golden(GOLDEN, &(serde_json::to_string_pretty(&now).unwrap() + "\n"));
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(GOLDEN);
-    if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
-    }
     let golden: BTreeMap<String, String> =
         serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
     assert_eq!(
@@ -45,10 +44,8 @@ fn regress_every_case_matches_its_golden_digest() {
 #[test]
 fn regress_the_atmosphere_matches_its_golden_digest() {
     let now = support::atmosphere_digest();
+    support::update_golden("tests/golden/atmosphere.txt", &format!("{now}\n"));
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/atmosphere.txt");
-    if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        std::fs::write(&path, format!("{now}\n")).unwrap();
-    }
     assert_eq!(
         now,
         std::fs::read_to_string(&path).unwrap().trim(),

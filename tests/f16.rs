@@ -30,9 +30,7 @@ fn nesc_trim_matches_nasa_within_sims_04_and_05_widened_by_1e_4_deg() {
     // The band the issue asks for: the range of sims 04 and 05's trimmed pitch, widened by
     // 1e-4 deg (sim02 trims with a bank angle and is not a reference here).
     for id in ["11", "12", "15"] {
-        if !with_data(id) {
-            continue;
-        }
+        assert!(with_data(id), "case {id} pins NASA's files");
         let sim = Simulation::new(support::scenario(id)).unwrap();
         let trim = sim.trim().expect("the F-16 cases are trimmed");
         let theta = sim.initial_conditions().euler.y / DEG;
@@ -201,6 +199,78 @@ fn invariant_circling_the_equator_at_the_date_line_crosses_both_cleanly() {
             "({la}, {lo}) is {r} deg from the point it circles"
         );
     }
+}
+
+/// Sims 04 and 05's values of `channel` in case `id` at time `t`.
+fn nasa_at(id: &str, channel: &str, t: f64) -> Vec<f64> {
+    files(id)
+        .iter()
+        .filter_map(|(name, text)| {
+            let tool = check::tool_from_file_name(id, name).unwrap();
+            if tool != "04" && tool != "05" {
+                return None;
+            }
+            let d = ToolData::parse(&tool, name, text).unwrap();
+            let wraps = channel.starts_with("eulerAngle");
+            d.sample(d.column(channel).unwrap(), check::nominal_time(t), wraps)
+        })
+        .collect()
+}
+
+/// In the trim cases (11, 12 and 15, where aloft engages nothing at t = 0) every compared
+/// channel ends within sims 04 and 05's values widened by their own spread: no closer than a
+/// third tool as good as these two may be, and far closer than a model off by a fraction of
+/// a percent. (The family test of `aloft verify` asks for the lens between the two, and is
+/// reported, not asserted; in 13.1-13.4 the tools engage the autopilot differently, CASES.md
+/// ambiguity 8, and aloft's ends lie outside this band: 13.1's altitude 0.3 ft above both.)
+#[test]
+fn nesc_the_trim_cases_end_within_the_two_tools_widened_by_their_spread() {
+    for id in ["11", "12", "15"] {
+        let outside = outside_the_widened_band(id, support::scenario(id));
+        assert!(outside.is_empty(), "case {id}: {outside:#?}");
+    }
+}
+
+#[test]
+fn nesc_sharp_the_widened_band_catches_air_a_tenth_of_a_percent_dense() {
+    let mut s = support::scenario("11");
+    s.planet.atmosphere = s.planet.atmosphere.dispersed(&aloft::atmosphere::Dispersion {
+        density: 1.001,
+        ..aloft::atmosphere::Dispersion::default()
+    });
+    assert!(!outside_the_widened_band("11", s).is_empty());
+}
+
+/// The compared channels of case `id` whose last value, flying `scenario` to its end, lies
+/// outside sims 04 and 05's values there widened by their spread and the channel's floor.
+fn outside_the_widened_band(id: &str, scenario: aloft::scenario::Scenario) -> Vec<String> {
+    let mut sim = Simulation::new(scenario).unwrap();
+    sim.run().unwrap();
+    let t_end = *channel(&sim, "time").last().unwrap();
+    let report = check::verify_case(id, &files(id), &models()).unwrap();
+    assert!(report.channels.len() > 20, "case {id}");
+    let mut outside = Vec::new();
+    for c in &report.channels {
+        let name = c.name.as_str();
+        let ours = *channel(&sim, name).last().unwrap();
+        let nasa = nasa_at(id, name, t_end);
+        assert_eq!(nasa.len(), 2, "case {id} {name}: sims 04 and 05 at {t_end} s");
+        // Relative to sim 04's value (angles wrapped, so 179.9 and -179.9 are 0.2 apart).
+        let rel = |v: f64| {
+            let d = v - nasa[0];
+            if aloft::channels::channel(name).unwrap().wraps {
+                aloft::math::wrap_deg(d)
+            } else {
+                d
+            }
+        };
+        let (lo, hi) = (rel(nasa[1]).min(0.0), rel(nasa[1]).max(0.0));
+        let margin = (hi - lo) + c.floor;
+        if rel(ours) < lo - margin || rel(ours) > hi + margin {
+            outside.push(format!("{name} at {t_end} s: {ours}, sims 04/05 {nasa:?}"));
+        }
+    }
+    outside
 }
 
 #[test]

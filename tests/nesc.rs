@@ -35,7 +35,14 @@ fn with_data() -> Vec<&'static str> {
         .into_iter()
         .filter(|id| !files(id).is_empty())
         .collect();
-    assert!(!ids.is_empty(), "the data folder holds no defined case");
+    // A case that pins its files must have them: only the unpinned ones (03, 08, 16 here)
+    // may be left out of the tests that need data.
+    for id in check::case_ids() {
+        assert!(
+            ids.contains(&id) || !check::case_spec(id).unwrap().pinned(),
+            "case {id} pins NASA files the data folder does not have"
+        );
+    }
     ids
 }
 
@@ -102,17 +109,16 @@ fn nesc_cases_with_data_pass_the_family_test_on_every_channel() {
 
 #[test]
 fn nesc_cases_without_data_run_and_report_no_data() {
-    // Which cases these are is read off the data folder (here 03 and 08; none in a complete
-    // NASA copy, where this test then has nothing to check).
-    for id in check::case_ids() {
-        if !files(id).is_empty() {
-            continue;
-        }
+    // The cases whose files this repository's copy leaves out pin none (a complete NASA copy
+    // has files for them, which are used as given); each runs, and verified against no files
+    // it reports that it has none, whatever the data folder holds.
+    let unpinned: Vec<&str> = check::case_ids()
+        .into_iter()
+        .filter(|id| !case(id).spec.pinned())
+        .collect();
+    assert_eq!(unpinned, ["03", "08", "16"]);
+    for id in unpinned {
         let case = case(id);
-        assert!(
-            !case.spec.pinned(),
-            "case {id} pins files that the data folder does not have"
-        );
         let report = check::verify_case(id, &[], &models()).unwrap();
         assert_eq!(report.status, Status::NoData);
         assert!(!report.data.pinned);
@@ -125,7 +131,7 @@ fn nesc_cases_without_data_run_and_report_no_data() {
 }
 
 #[test]
-fn nesc_case_3_damping_slows_the_tumble_and_case_8_shear_drifts_the_sphere() {
+fn nesc_case_3_damping_slows_the_tumble_and_case_8_flies_the_cases_shear() {
     // Checked against the physics each case adds, whether or not NASA data is at hand.
     let (brick2, _) = check::run_case("02", &models()).unwrap();
     let (brick3, _) = check::run_case("03", &models()).unwrap();
@@ -145,16 +151,35 @@ fn nesc_case_3_damping_slows_the_tumble_and_case_8_shear_drifts_the_sphere() {
             o.time
         );
     }
-    // Case 8: the wind at the sphere turns from +70 ft/s east at 30 kft towards -20 ft/s at
-    // the ground, so the sphere drifts east first; case 7 (steady +20 ft/s) is a bound.
+    // Case 8 (CASES.md 3.1): W_E = -20 + 90 h/30 000 ft/s (h in ft), W_N = W_D = 0. At every
+    // sample the wind is the ground velocity less the air-relative one, and the sphere's drag
+    // points along -V_air, so the recorded channels give it back: V_air = -TAS · F/|F| in body
+    // axes, turned to NED by the recorded Euler angles. To 1e-6 ft/s: the recorded doubles'
+    // rounding through these few operations is far below it, and a shear 0.1 % off (0.07 ft/s
+    // at 30 kft) is far above.
     let (shear, _) = check::run_case("08", &models()).unwrap();
-    let (steady, _) = check::run_case("07", &models()).unwrap();
-    let ve8 = shear.recorder().channel("feVelocity_ft_s_Y").unwrap();
-    let ve7 = steady.recorder().channel("feVelocity_ft_s_Y").unwrap();
-    assert!(
-        ve8[50] > ve7[50],
-        "early on the shear wind (~68 ft/s) pushes harder than 20 ft/s"
-    );
+    let rec = shear.recorder();
+    let col = |n: &str| rec.channel(n).unwrap();
+    let (h, tas) = (col("altitudeMsl_ft"), col("trueAirspeed_nmi_h"));
+    let ground = ["X", "Y", "Z"].map(|a| col(&format!("feVelocity_ft_s_{a}")));
+    let force = ["X", "Y", "Z"].map(|a| col(&format!("aero_bodyForce_lbf_{a}")));
+    let euler = ["Yaw", "Pitch", "Roll"].map(|a| col(&format!("eulerAngle_deg_{a}")));
+    let (deg, kt_in_ft_s) = (aloft::units::DEG, aloft::units::KNOT / aloft::units::FT);
+    for i in 0..rec.len() {
+        let f = aloft::math::DVec3::new(force[0][i], force[1][i], force[2][i]);
+        let v_air_b = -f.normalize() * tas[i] * kt_in_ft_s;
+        let c_b_from_ned =
+            aloft::math::dcm_b_from_ned(euler[0][i] * deg, euler[1][i] * deg, euler[2][i] * deg);
+        let v_air_ned = c_b_from_ned.transpose() * v_air_b;
+        let wind = aloft::math::DVec3::new(ground[0][i], ground[1][i], ground[2][i]) - v_air_ned;
+        let expected = aloft::math::DVec3::new(0.0, -20.0 + 90.0 * h[i] / 30_000.0, 0.0);
+        assert!(
+            (wind - expected).length() < 1e-6,
+            "case 8 at t = {} s, h = {} ft: wind {wind:?} ft/s, the case says {expected:?}",
+            rec.time()[i],
+            h[i]
+        );
+    }
 }
 
 #[test]
@@ -175,18 +200,18 @@ fn nesc_tool_atmosphere_spread_is_what_the_files_show() {
         a = a.min(first("speedOfSound_ft_s") * aloft::units::FT / ours.speed_of_sound - 1.0);
     }
     let s = check::TOOL_ATMOSPHERE_SPREAD;
-    // The constants are the measured values rounded to 2-3 digits: within 3 % of them.
-    assert!(
-        ((s.density - 1.0) / rho - 1.0).abs() < 0.03,
-        "density {rho:e} vs {:e}",
-        s.density - 1.0
-    );
-    assert!(
-        ((s.pressure - 1.0) / p - 1.0).abs() < 0.03,
-        "pressure {p:e} vs {:e}",
-        s.pressure - 1.0
-    );
-    assert!(((s.speed_of_sound - 1.0) / a - 1.0).abs() < 0.03, "sound {a:e}");
+    // The constants are the measured values rounded to the digits they are written with
+    // (3.9e-6, 1.03e-5, -1.14e-6): each within half a unit of its last digit.
+    for (what, constant, measured, half_unit) in [
+        ("density", s.density - 1.0, rho, 0.05e-6),
+        ("pressure", s.pressure - 1.0, p, 0.005e-5),
+        ("speed of sound", s.speed_of_sound - 1.0, a, 0.005e-6),
+    ] {
+        assert!(
+            (constant - measured).abs() <= half_unit,
+            "{what}: the files show {measured:e}, the constant is {constant:e}"
+        );
+    }
 }
 
 /// Verify case `id` after editing its definition (as JSON), against the real data.
@@ -680,32 +705,40 @@ fn nesc_dormand_prince_gives_the_same_verified_trajectories() {
 fn regress_verification_report_matches_its_golden_digest() {
     // Every case's report (every figure) as JSON, digested, next to a digest of the NASA files
     // it was computed from. tests/wasm.rs checks the same digests in wasm: the verification
-    // gives bit-identical numbers natively and in Node. A case whose files differ from the
-    // ones the golden digests were made from (a complete NASA copy adds cases 03 and 08) is
-    // judged by the verification tests above instead. Regenerate after an intended change of
-    // the figures with UPDATE_GOLDEN=1.
+    // gives bit-identical numbers natively and in Node. Every case whose files are pinned is
+    // compared (its files can only be the golden ones: they are checked by SHA-256); a case
+    // that pins none (03, 08, 16) is compared when its files are the golden ones, and a
+    // complete NASA copy, which has files for it, is judged by the verification tests above
+    // instead. Regenerate after an intended change of the figures with UPDATE_GOLDEN=1 (the test
+    // then fails, saying so).
     let now = support::report_digests(files, &models());
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/golden/report.json");
-    if std::env::var_os("UPDATE_GOLDEN").is_some() {
-        std::fs::write(&path, serde_json::to_string_pretty(&now).unwrap() + "\n").unwrap();
-    }
-    let golden: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    let mut compared = 0;
+    support::update_golden(
+        "tests/golden/report.json",
+        &(serde_json::to_string_pretty(&now).unwrap() + "\n"),
+    );
+    let golden: serde_json::Value = serde_json::from_str(include_str!("golden/report.json")).unwrap();
+    assert_eq!(
+        now.as_object().unwrap().len(),
+        check::case_ids().len(),
+        "a digest per case"
+    );
     for (id, entry) in now.as_object().unwrap() {
-        if golden[id]["data"] != entry["data"] {
-            eprintln!("case {id}: NASA files other than the golden ones; its digest is not compared");
+        let pinned = check::case_spec(id).unwrap().pinned();
+        if !pinned && golden[id]["data"] != entry["data"] {
+            eprintln!(
+                "case {id}: unpinned, with NASA files other than the golden ones; its digest is not compared"
+            );
             continue;
         }
+        assert_eq!(
+            entry["data"], golden[id]["data"],
+            "case {id}: its pinned files digest differently"
+        );
         assert_eq!(
             entry["report"], golden[id]["report"],
             "case {id}: the verification figures changed"
         );
-        compared += 1;
     }
-    assert!(
-        compared >= with_data().len().min(8),
-        "the golden digests were compared"
-    );
 }
 
 #[test]

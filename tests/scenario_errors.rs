@@ -168,10 +168,24 @@ fn rates_relative_to_the_local_horizon_are_refused_exactly_at_a_pole() {
     sim.run().unwrap();
     let r = sim.recorder().channel("bodyAngularRateWrtEi_deg_s_Yaw").unwrap();
     assert!(r.iter().all(|x| x.abs() < 1.0), "{:?}", &r[..3]);
-    // Near the pole (case 15 starts at 89.95 deg) the frame is defined and its rate finite.
+    // Near the pole (case 15 starts at 89.95 deg) the frame is defined and its rate finite:
+    // the 1 deg/s pitch rate (horizontal) on the NED frame's own rate, nearly vertical there:
+    // Earth rate plus the transport rate V_E tan(lat) / R of the scenario's east speed.
     v["initial"]["latitude"] = "89.95 deg".into();
     v["initial"]["body_rate"]["frame"] = "ned".into();
-    assert!(parse(&v).is_ok());
+    let sim = Simulation::new(parse(&v).unwrap()).unwrap();
+    let w = sim.rigid_body().w_b_i;
+    assert!(w.is_finite(), "{w:?}");
+    let v_e = sim.scenario().initial.v_ned.y;
+    let vertical = v_e * (89.95 * aloft::units::DEG).tan() / aloft::earth::WGS84_A + 7.292_115e-5;
+    let expected = vertical.hypot(aloft::units::DEG);
+    // Within 1 % (the prime-vertical radius at the pole is 0.3 % above the equatorial one; the
+    // horizontal transport and Earth rates are 0.1 % of the vertical).
+    assert!(
+        (w.length() - expected).abs() < 0.01 * expected,
+        "{} rad/s against {expected} rad/s",
+        w.length()
+    );
 }
 
 /// Apply `edit` to case 9's JSON and return the error of reading it as a check-case.

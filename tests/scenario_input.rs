@@ -156,7 +156,8 @@ fn pounds_in_a_mass_field_are_refused_with_the_fix() {
     let e = parse(&v).unwrap_err();
     assert!(e.contains("vehicle.mass") && e.contains("lbm"), "{e}");
     v["vehicle"]["mass"] = "32 lbm".into();
-    assert!((parse(&v).is_ok()));
+    let mass = parse(&v).unwrap().vehicle.mass().mass;
+    assert_eq!(mass, 32.0 * aloft::units::LBM, "32 lbm in kg");
 }
 
 #[test]

@@ -10,8 +10,17 @@ fuzz_target!(|data: &[u8]| {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    let Ok(scenario) = aloft::scenario::Scenario::from_json(text, &aloft::scenario::NoFiles) else {
-        return;
+    let scenario = match aloft::scenario::Scenario::from_json(text, &aloft::scenario::NoFiles) {
+        Ok(s) => s,
+        Err(e) => {
+            // Refused as a scenario, saying what is wrong.
+            let m = e.to_string();
+            assert!(
+                matches!(e, aloft::Error::Scenario { .. }) && m.len() > "scenario: ".len(),
+                "a scenario refused with {e:?}"
+            );
+            return;
+        }
     };
     if let Ok(mut sim) = aloft::sim::Simulation::new(scenario) {
         let _ = sim.step_n(5);

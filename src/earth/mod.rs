@@ -357,6 +357,9 @@ mod tests {
             alt: 10_013.0 * FT,
         });
         let nasa = DVec3::new(4_194_654.424, -16_425_671.670, 12_243_132.356);
-        assert!((p / FT - nasa).abs().max_element() < 0.01, "{:?}", p / FT);
+        // The position is given to 1e-8 deg: half a unit is 5e-9 deg, 1.8e-3 ft of arc at
+        // 2.09e7 ft, in latitude and in longitude; NASA prints to 1e-3 ft (half: 5e-4).
+        let budget = 2.0 * 1.8e-3 + 5e-4;
+        assert!((p / FT - nasa).abs().max_element() < budget, "{:?}", p / FT);
     }
 }

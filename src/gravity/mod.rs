@@ -116,7 +116,9 @@ mod tests {
             g.potential(p + DVec3::Z * h) - g.potential(p - DVec3::Z * h),
         ) / (-2.0 * h);
         let a = g.acceleration(p);
-        // Central differences of a ~6e7 J/kg potential at h = 1 m: roundoff ~1e-8 m/s².
-        assert!((num - a).length() < 1e-6, "{num:?} vs {a:?}");
+        // Central differences of a ~6e7 J/kg potential at h = 1 m: its unit in the last place
+        // is 7.5e-9 J/kg, so a few units of rounding in each value give ~1e-8 m/s² per
+        // component (the truncation error, h² |d³U/dx³| / 6 ~ h² GM/r⁴, is 2e-13): 1e-7 bounds it.
+        assert!((num - a).length() < 1e-7, "{num:?} vs {a:?}");
     }
 }

@@ -16,7 +16,8 @@ import { caseFiles, caseModels, dataDir } from "../../examples/node/nasa.mjs";
 
 const root = path.resolve(path.dirname(fileURLToPath(import.meta.url)), "../..");
 const executablePath = process.env.CHROMIUM ?? "/usr/bin/chromium";
-// The cases the page has NASA data for, from the data copy it was built with.
+// The cases the page has NASA data for, from the data copy it was built with: those of the
+// data folder (checked in `before`, so that a page built from a partial copy fails).
 const WITH_DATA = Object.entries(JSON.parse(readFileSync(path.join(root, "www/data/index.json"), "utf8")).cases)
   .filter(([, c]) => c.files.length > 0)
   .map(([id]) => id);
@@ -27,6 +28,11 @@ let base;
 
 before(async () => {
   assert.ok(existsSync(path.join(root, "www/pkg/aloft.js")), "build the page first (npm run build)");
+  assert.deepEqual(
+    [...WITH_DATA].sort(),
+    caseIds().filter((id) => Object.keys(caseFiles(dataDir(), id)).length > 0).sort(),
+    "the page's data is that of the data folder (npm run build)",
+  );
   assert.ok(existsSync(executablePath), `no Chromium at ${executablePath} (scripts/setup installs Debian's chromium)`);
   server = await serve(0);
   base = `http://127.0.0.1:${server.address().port}/`;
@@ -105,9 +111,11 @@ function csvValueAt(text, name, t) {
   const lines = text.replace(/^\uFEFF/, "").trim().split(/\r?\n/);
   const header = lines[0].split(",").map((h) => h.trim());
   const [ti, ci] = [header.indexOf("time"), header.indexOf(name)];
+  // The row at t: NASA's tools write times as float32 (0.0099999997) or with the rounding of
+  // a sum (0.10000000000000007), which the verification reads as the nominal time.
   for (const line of lines.slice(1)) {
     const f = line.split(",");
-    if (Number(f[ti]) === t) return Number(f[ci]);
+    if (Math.abs(Number(f[ti]) - t) <= 1e-6) return Number(f[ci]);
   }
   return undefined;
 }
@@ -316,7 +324,8 @@ test("the readout shows aloft's recorded value and each tool's NASA value at the
     for (const { tool, value } of r.tools) {
       const text = nasa[`Atmos_09_sim_${tool}.csv`];
       const atRow = csvValueAt(text, channel, r.t);
-      if (atRow !== undefined) assert.equal(value, atRow, `${channel}: sim ${tool} at t = ${r.t}`);
+      assert.notEqual(atRow, undefined, `${channel}: sim ${tool} has a row at t = ${r.t}`);
+      assert.equal(value, atRow, `${channel}: sim ${tool} at t = ${r.t}`);
     }
     const shown = await page.textContent("#readout");
     assert.match(shown, new RegExp(`${channel} at t = `));

@@ -20,6 +20,18 @@ pub fn nesc_dir() -> PathBuf {
     dir
 }
 
+/// With `UPDATE_GOLDEN` set, write `contents` to the golden file `path` (relative to the
+/// crate) and fail the test, so that a regenerated file is never also the file a test passes
+/// against in the same run (nor in CI, should the variable be set there): review the diff,
+/// commit it with the reason, and run the tests again without the variable.
+pub fn update_golden(path: &str, contents: &str) {
+    if std::env::var_os("UPDATE_GOLDEN").is_some() {
+        let full = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(path);
+        std::fs::write(&full, contents).unwrap();
+        panic!("{path} regenerated: review `git diff {path}`, then run again without UPDATE_GOLDEN");
+    }
+}
+
 /// The model files of the check-cases, from the NASA data folder.
 #[must_use]
 pub fn models() -> data::ModelFiles {
