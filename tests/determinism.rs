@@ -16,7 +16,7 @@ use aloft::sim::Simulation;
 const GOLDEN: &str = "tests/golden/digests.json";
 
 fn digests() -> BTreeMap<String, String> {
-    check::case_ids()
+    let mut d: BTreeMap<String, String> = check::case_ids()
         .into_iter()
         .map(|id| {
             let (sim, dispersed) = check::run_case(id, &support::models()).unwrap();
@@ -25,7 +25,15 @@ fn digests() -> BTreeMap<String, String> {
                 format!("{:016x} {:016x}", sim.recorder().digest(), dispersed.digest()),
             )
         })
-        .collect()
+        .collect();
+    let s = aloft::scenario::Scenario::from_value(&support::heading_run_json(), &support::models()).unwrap();
+    let mut sim = Simulation::new(s).unwrap();
+    sim.run().unwrap();
+    d.insert(
+        support::HEADING_RUN.into(),
+        format!("{:016x}", sim.recorder().digest()),
+    );
+    d
 }
 
 #[test]

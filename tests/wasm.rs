@@ -91,6 +91,15 @@ fn wasm_channel_digests_are_bit_identical_to_native() {
         let now = format!("{:016x} {:016x}", sim.recorder().digest(), dispersed.digest());
         assert_eq!(&now, &golden[id], "case {id}: wasm differs from native");
     }
+    let s = aloft::scenario::Scenario::from_value(&support::heading_run_json(), &models).unwrap();
+    let mut sim = aloft::sim::Simulation::new(s).unwrap();
+    sim.run().unwrap();
+    assert_eq!(
+        format!("{:016x}", sim.recorder().digest()),
+        golden[support::HEADING_RUN],
+        "{}: wasm differs from native",
+        support::HEADING_RUN
+    );
 }
 
 #[wasm_bindgen_test]

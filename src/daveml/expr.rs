@@ -329,7 +329,18 @@ fn compile_cn(ctx: &Ctx, n: Node) -> Result<f64> {
     };
     match (kind, parts.as_slice()) {
         ("real" | "integer" | "double", [one]) => num(one),
-        ("e-notation", [m, e]) => Ok(num(m)? * 10f64.powf(num(e)?)),
+        // m × 10^e as the decimal number it is, rounded once, the same on every platform
+        // (a product with 10^e would round twice, through the platform's pow).
+        ("e-notation", [m, e]) => {
+            num(m)?;
+            let e: i32 = e.parse().map_err(|_| {
+                ctx.err(
+                    n,
+                    format!("<cn type=\"e-notation\">: the exponent '{e}' is not an integer"),
+                )
+            })?;
+            num(&format!("{m}e{e}"))
+        }
         ("rational", [a, b]) => Ok(num(a)? / num(b)?),
         _ => Err(ctx.err(
             n,

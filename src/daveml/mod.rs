@@ -1163,6 +1163,27 @@ mod tests {
         assert!(e.contains("<log> has more than one <logbase>"), "{e}");
         let e = err("<cn base=\"2\">101</cn>");
         assert!(e.contains("unsupported <cn base=\"2\">"), "{e}");
+        let e = err("<cn type=\"e-notation\">1.5<sep/>0.5</cn>");
+        assert!(e.contains("the exponent '0.5' is not an integer"), "{e}");
+    }
+
+    /// `<cn type="e-notation">` is the decimal number it writes, rounded once: 1.1e-3 is the
+    /// double nearest 0.0011 (1.1 × 10⁻³ computed would be 0.0011000000000000001).
+    #[test]
+    fn e_notation_is_the_decimal_number_it_writes() {
+        for (m, e, expected) in [
+            ("1.1", "-3", 1.1e-3),
+            ("2.5", "4", 2.5e4),
+            ("-7.3", "-12", -7.3e-12),
+        ] {
+            let model = model(&format!(
+                "<variableDef varID=\"a\" units=\"nd\"><calculation><math {MATH}><cn type=\"e-notation\">{m}<sep/>{e}</cn></math></calculation><isOutput/></variableDef>"
+            ))
+            .unwrap();
+            let mut v = model.initial_values();
+            model.evaluate(&mut v);
+            assert_eq!(v[model.index("a").unwrap()], expected, "{m}e{e}");
+        }
     }
 
     #[test]

@@ -1162,11 +1162,14 @@ fn parse_velocity(v: Obj, yaw: f64) -> Result<(DVec3, VelocityFrame)> {
         return Err(angle_range(&v, "flight_path", gamma, "[-90, 90]"));
     }
     let accepted = [key, "heading", "flight_path"];
+    // libm's functions, as everywhere in a run: std's would be the platform's (glibc natively,
+    // another libm in wasm), which may round differently.
+    use crate::math::f;
     let v_ned = speed
         * DVec3::new(
-            gamma.cos() * heading.cos(),
-            gamma.cos() * heading.sin(),
-            -gamma.sin(),
+            f::cos(gamma) * f::cos(heading),
+            f::cos(gamma) * f::sin(heading),
+            -f::sin(gamma),
         );
     v.finish(&accepted)?;
     Ok((v_ned, frame))

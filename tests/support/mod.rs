@@ -32,6 +32,24 @@ pub fn update_golden(path: &str, contents: &str) {
     }
 }
 
+/// The golden digest key, and the scenario (JSON), of a run whose initial velocity is given as
+/// a speed, heading and flight-path angle (trigonometry at the scenario's reading, which must
+/// round the same natively and in wasm): case 9's cannonball at awkward angles.
+pub const HEADING_RUN: &str = "09 by speed, heading and flight path";
+
+#[must_use]
+pub fn heading_run_json() -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(aloft::cases::json("09").unwrap()).unwrap();
+    let initial = v["initial"].as_object_mut().unwrap();
+    initial.remove("velocity_ned");
+    initial.insert(
+        "velocity".into(),
+        serde_json::json!({ "ground_speed": "1414.2 ft/s", "heading": "33.3 deg", "flight_path": "41.7 deg" }),
+    );
+    v.as_object_mut().unwrap().remove("verification");
+    v
+}
+
 /// The model files of the check-cases, from the NASA data folder.
 #[must_use]
 pub fn models() -> data::ModelFiles {
