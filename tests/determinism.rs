@@ -3,7 +3,8 @@
 //! here natively and by `tests/wasm.rs` inside wasm, so native and wasm agree bit for bit.
 //!
 //! After an intended change of the numbers, regenerate the file with
-//! `UPDATE_GOLDEN=1 cargo test --test determinism` (the run then fails, saying so), review
+//! `UPDATE_GOLDEN=1 cargo test --no-fail-fast --test determinism --test nesc` (the tests that
+//! write them then fail, saying so, and `--no-fail-fast` lets every one of them write), review
 //! the diff, say why in the commit, and run the tests again.
 
 use std::collections::BTreeMap;

@@ -14,9 +14,8 @@ fuzz_target!(|data: &[u8]| {
         Ok(s) => s,
         Err(e) => {
             // Refused as a scenario, saying what is wrong.
-            let m = e.to_string();
             assert!(
-                matches!(e, aloft::Error::Scenario { .. }) && m.len() > "scenario: ".len(),
+                matches!(&e, aloft::Error::Scenario { message, .. } if !message.trim().is_empty()),
                 "a scenario refused with {e:?}"
             );
             return;

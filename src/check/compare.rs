@@ -34,10 +34,10 @@ use crate::math::wrap_deg;
 use crate::sim::Recorder;
 
 /// Relative roundoff of a double-precision trajectory, as a bound for every tool in the
-/// family, whose steps are not known: a tool stepping the longest check-case (180 s) at
-/// 1 kHz, ten times finer than the finest rows NASA's files carry (0.01 s), takes 1.8 × 10⁵
-/// steps, each rounding the state at the unit roundoff 2⁻⁵³ ≈ 1.1e-16 of its magnitude; about
-/// 1e-11 of a channel's scale is below what such a simulation resolves. (aloft's own cases
+/// family, whose steps are not known: 10⁵ integration steps (the longest check-case, 180 s,
+/// at 1.8 ms, five times finer than the finest rows NASA's files carry, 0.01 s), each
+/// rounding the state at the unit roundoff 2⁻⁵³ ≈ 1.1e-16 of its magnitude, so 10⁵ × 1.1e-16
+/// ≈ 1e-11 of a channel's scale is below what such a simulation resolves. (aloft's own cases
 /// step at 0.01 s, under 2 × 10⁴ steps.)
 pub const ROUNDOFF: f64 = 1e-11;
 

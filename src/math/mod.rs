@@ -77,7 +77,9 @@ pub fn euler_321(c: &DMat3) -> (f64, f64, f64) {
     let (c21, c22) = (c.x_axis.y, c.y_axis.y);
     let (c31, c32) = (c.x_axis.z, c.y_axis.z);
     let n = f::sqrt(c11 * c11 + c12 * c12);
-    let yaw = f::atan2(c12, c11);
+    // At n = 0 (exactly ±90°) yaw is 0, the value the roll below is taken for (atan2(±0, −0)
+    // would be ±π).
+    let yaw = if n > 0.0 { f::atan2(c12, c11) } else { 0.0 };
     let pitch = f::atan2(-c13, n);
     // With (sψ, cψ) of that yaw, sψ·c31 − cψ·c32 = sin φ and cψ·c22 − sψ·c21 = cos φ for any
     // pitch; atan2(c23, c33) would be atan2(sφ·cθ, cφ·cθ), rounding noise at cθ = 0.

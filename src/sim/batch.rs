@@ -165,10 +165,10 @@ impl Batch {
         let c = self.control_len();
         if out.len() != c * self.sims.len() {
             return Err(Error::Simulation(format!(
-                "batch controls: the buffer holds {} values, the controls are {} ({} simulations × {c})",
-                out.len(),
+                "batch controls: expected {} values ({} simulations × {c}), got {}",
                 c * self.sims.len(),
                 self.sims.len(),
+                out.len()
             )));
         }
         for (sim, ctl) in self.sims.iter().zip(out.chunks_exact_mut(c)) {

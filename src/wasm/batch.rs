@@ -121,6 +121,16 @@ impl JsBatch {
         #[wasm_bindgen(unchecked_param_type = "Float64Array")] out: JsValue,
     ) -> Result<(), JsError> {
         let out: Float64Array = float64_array(&out, "controls: out")?;
+        // Exactly the length setControls takes (a longer array would be left half written).
+        if out.length() as usize != self.controls.len() {
+            return Err(JsError::new(&format!(
+                "controls: expected {} values ({} simulations × {}), got {}",
+                self.controls.len(),
+                self.inner.len(),
+                self.inner.control_len(),
+                out.length()
+            )));
+        }
         self.inner.controls(&mut self.controls).map_err(js_error)?;
         copy_into(&out, &self.controls, "controls")
     }

@@ -218,7 +218,8 @@ test("a batch steps its simulations as if each were alone", () => {
   const back = new Float64Array(8 * c);
   batch.controls(back);
   assert.deepEqual(back, controls);
-  assert.throws(() => batch.controls(new Float64Array(3)), /controls: the array holds 3 values, 48 are needed/);
+  assert.throws(() => batch.controls(new Float64Array(3)), /controls: expected 48 values \(8 simulations × 6\), got 3/);
+  assert.throws(() => batch.controls(new Float64Array(49)), /controls: expected 48 values/);
   for (let k = 0; k < 100; k++) batch.step();
   const o = batch.observationNames().length;
   const obs = new Float64Array(8 * o);

@@ -550,7 +550,7 @@ fn baseline_rows(
     list: &[Workload],
     files: &dyn Files,
 ) -> Result<Vec<Row>, String> {
-    use aloft::math::{dcm_b_from_ned, DQuat, DVec3};
+    use aloft::math::{DQuat, DVec3};
     let ft = aloft::units::FT;
     let mut rows = Vec::new();
     for w in list {
@@ -564,13 +564,15 @@ fn baseline_rows(
             aloft::scenario::IntegratorSpec::Rk4 { step } => {
                 let ic = s.initial;
                 let g = ic.position;
-                let c_b_from_ned = dcm_b_from_ned(ic.euler.x, ic.euler.y, ic.euler.z);
-                let v_b = c_b_from_ned * ic.v_ned / ft;
-                // Body rates relative to the Earth (JSBSim's ic/p-rad_sec, ...) from the state.
+                // The Earth-relative velocity (ft/s) and body rates (JSBSim's ic/u-fps, ...,
+                // ic/p-rad_sec, ...) in body axes, from aloft's initial state (ECI = ECEF at t = 0).
                 let sim = Simulation::new(s.clone()).map_err(|e| e.to_string())?;
                 let x = sim.state_vector();
                 let q = DQuat::from_xyzw(x[7], x[8], x[9], x[6]);
-                let w_b_e = DVec3::new(x[10], x[11], x[12]) - q.inverse() * s.planet.shape.omega_vec();
+                let omega = s.planet.shape.omega_vec();
+                let (p_eci, v_eci) = (DVec3::new(x[0], x[1], x[2]), DVec3::new(x[3], x[4], x[5]));
+                let v_b = q.inverse() * (v_eci - omega.cross(p_eci)) / ft;
+                let w_b_e = DVec3::new(x[10], x[11], x[12]) - q.inverse() * omega;
                 let deg = aloft::units::DEG;
                 let mut c = std::process::Command::new(py);
                 c.arg(root.join("bench/jsbsim_ball.py"))
