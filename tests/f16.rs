@@ -13,14 +13,24 @@ fn with_data(id: &str) -> bool {
     !files(id).is_empty()
 }
 
-/// NASA's trimmed pitch angle (row 0 of its file) for each tool that flies the case.
-fn nasa_pitch(id: &str) -> Vec<(String, f64)> {
+/// NASA's files of case `id`, read.
+fn nasa_tools(id: &str) -> Vec<ToolData> {
     files(id)
         .iter()
         .map(|(name, text)| {
             let tool = check::tool_from_file_name(id, name).unwrap();
-            let d = ToolData::parse(&tool, name, text).unwrap();
-            (tool, d.column("eulerAngle_deg_Pitch").unwrap()[0])
+            ToolData::parse(&tool, name, text).unwrap()
+        })
+        .collect()
+}
+
+/// NASA's trimmed pitch angle (row 0 of its file) for each tool that flies the case.
+fn nasa_pitch(id: &str) -> Vec<(String, f64)> {
+    nasa_tools(id)
+        .into_iter()
+        .map(|d| {
+            let pitch = d.column("eulerAngle_deg_Pitch").unwrap()[0];
+            (d.tool, pitch)
         })
         .collect()
 }
@@ -201,22 +211,6 @@ fn invariant_circling_the_equator_at_the_date_line_crosses_both_cleanly() {
     }
 }
 
-/// Sims 04 and 05's values of `channel` in case `id` at time `t`.
-fn nasa_at(id: &str, channel: &str, t: f64) -> Vec<f64> {
-    files(id)
-        .iter()
-        .filter_map(|(name, text)| {
-            let tool = check::tool_from_file_name(id, name).unwrap();
-            if tool != "04" && tool != "05" {
-                return None;
-            }
-            let d = ToolData::parse(&tool, name, text).unwrap();
-            let wraps = channel.starts_with("eulerAngle");
-            d.sample(d.column(channel).unwrap(), check::nominal_time(t), wraps)
-        })
-        .collect()
-}
-
 /// In the trim cases (11, 12 and 15, where aloft engages nothing at t = 0) every compared
 /// channel ends within sims 04 and 05's values widened by their own spread: no closer than a
 /// third tool as good as these two may be, and far closer than a model off by a fraction of
@@ -249,16 +243,24 @@ fn outside_the_widened_band(id: &str, scenario: aloft::scenario::Scenario) -> Ve
     let t_end = *channel(&sim, "time").last().unwrap();
     let report = check::verify_case(id, &files(id), &models()).unwrap();
     assert!(report.channels.len() > 20, "case {id}");
+    let family: Vec<ToolData> = nasa_tools(id)
+        .into_iter()
+        .filter(|d| d.tool == "04" || d.tool == "05")
+        .collect();
     let mut outside = Vec::new();
     for c in &report.channels {
         let name = c.name.as_str();
         let ours = *channel(&sim, name).last().unwrap();
-        let nasa = nasa_at(id, name, t_end);
+        let wraps = aloft::channels::channel(name).unwrap().wraps;
+        let nasa: Vec<f64> = family
+            .iter()
+            .filter_map(|d| d.sample(d.column(name)?, check::nominal_time(t_end), wraps))
+            .collect();
         assert_eq!(nasa.len(), 2, "case {id} {name}: sims 04 and 05 at {t_end} s");
         // Relative to sim 04's value (angles wrapped, so 179.9 and -179.9 are 0.2 apart).
         let rel = |v: f64| {
             let d = v - nasa[0];
-            if aloft::channels::channel(name).unwrap().wraps {
+            if wraps {
                 aloft::math::wrap_deg(d)
             } else {
                 d

@@ -717,28 +717,7 @@ fn regress_verification_report_matches_its_golden_digest() {
         &(serde_json::to_string_pretty(&now).unwrap() + "\n"),
     );
     let golden: serde_json::Value = serde_json::from_str(include_str!("golden/report.json")).unwrap();
-    assert_eq!(
-        now.as_object().unwrap().len(),
-        check::case_ids().len(),
-        "a digest per case"
-    );
-    for (id, entry) in now.as_object().unwrap() {
-        let pinned = check::case_spec(id).unwrap().pinned();
-        if !pinned && golden[id]["data"] != entry["data"] {
-            eprintln!(
-                "case {id}: unpinned, with NASA files other than the golden ones; its digest is not compared"
-            );
-            continue;
-        }
-        assert_eq!(
-            entry["data"], golden[id]["data"],
-            "case {id}: its pinned files digest differently"
-        );
-        assert_eq!(
-            entry["report"], golden[id]["report"],
-            "case {id}: the verification figures changed"
-        );
-    }
+    support::assert_reports_match_golden(&now, &golden, "the verification figures changed");
 }
 
 #[test]

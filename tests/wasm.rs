@@ -119,20 +119,7 @@ fn wasm_nesc_verification_passes_with_the_native_figures() {
     // golden digests): every pinned case, and the unpinned ones whose files are the golden ones.
     let now = support::report_digests(|id| files(&dir, id), &models);
     let golden: serde_json::Value = serde_json::from_str(include_str!("golden/report.json")).unwrap();
-    assert_eq!(now.as_object().unwrap().len(), check::case_ids().len());
-    for (id, entry) in now.as_object().unwrap() {
-        if !check::case_spec(id).unwrap().pinned() && golden[id]["data"] != entry["data"] {
-            continue;
-        }
-        assert_eq!(
-            entry["data"], golden[id]["data"],
-            "case {id}: its pinned files digest differently"
-        );
-        assert_eq!(
-            entry["report"], golden[id]["report"],
-            "case {id}: wasm figures differ from native"
-        );
-    }
+    support::assert_reports_match_golden(&now, &golden, "wasm figures differ from native");
 }
 
 /// Every `.dml` file under `dir` (through Node's `fs`), sorted.

@@ -206,6 +206,20 @@ fn table() -> &'static Table {
     TABLE.get_or_init(build)
 }
 
+/// One RK4 step of [`STEP`] of ln nᵢ (N₂, O, O₂, Ar, He) from `z0` (km), every stage in the
+/// form `mixed` says (see [`slopes`]).
+fn rk4_step(z0: f64, y: &mut [f64; 5], mixed: bool) {
+    let dens = |y: &[f64; 5]| y.map(f::exp);
+    let add = |y: &[f64; 5], s: &[f64; 5], h: f64| -> [f64; 5] { core::array::from_fn(|i| y[i] + h * s[i]) };
+    let k1 = slopes(z0, &dens(y), mixed);
+    let k2 = slopes(z0 + 0.5 * STEP, &dens(&add(y, &k1, 0.5 * STEP)), mixed);
+    let k3 = slopes(z0 + 0.5 * STEP, &dens(&add(y, &k2, 0.5 * STEP)), mixed);
+    let k4 = slopes(z0 + STEP, &dens(&add(y, &k3, STEP)), mixed);
+    for i in 0..5 {
+        y[i] += STEP / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+    }
+}
+
 fn build() -> Table {
     let nodes = (Z_END - Z7) as usize + 1;
     let per_node = (1.0 / STEP + 0.5) as usize;
@@ -226,21 +240,7 @@ fn build() -> Table {
         // The whole kilometre is on one side of 100 km (a node).
         let mixed = z < Z_MIXED;
         for j in 0..per_node {
-            let z0 = z + j as f64 * STEP;
-            let add = |y: &[f64; 5], s: &[f64; 5], h: f64| {
-                let mut o = *y;
-                for i in 0..5 {
-                    o[i] += h * s[i];
-                }
-                o
-            };
-            let k1 = slopes(z0, &dens(&y), mixed);
-            let k2 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k1, 0.5 * STEP)), mixed);
-            let k3 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k2, 0.5 * STEP)), mixed);
-            let k4 = slopes(z0 + STEP, &dens(&add(&y, &k3, STEP)), mixed);
-            for i in 0..5 {
-                y[i] += STEP / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            rk4_step(z + j as f64 * STEP, &mut y, mixed);
         }
     }
     hydrogen(&mut ln_n, &mut slope);
@@ -381,19 +381,9 @@ mod tests {
         let k = (z - Z7) as usize;
         let z_node = Z7 + k as f64;
         let mut y: [f64; 5] = core::array::from_fn(|i| tab.ln_n[k][i]);
-        let dens = |y: &[f64; 5]| y.map(f::exp);
-        let add = |y: &[f64; 5], s: &[f64; 5], h: f64| core::array::from_fn(|i| y[i] + h * s[i]);
         let steps = ((z - z_node) / STEP).round() as usize;
-        let mixed = z_node < Z_MIXED;
         for j in 0..steps {
-            let z0 = z_node + j as f64 * STEP;
-            let k1 = slopes(z0, &dens(&y), mixed);
-            let k2 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k1, 0.5 * STEP)), mixed);
-            let k3 = slopes(z0 + 0.5 * STEP, &dens(&add(&y, &k2, 0.5 * STEP)), mixed);
-            let k4 = slopes(z0 + STEP, &dens(&add(&y, &k3, STEP)), mixed);
-            for i in 0..5 {
-                y[i] += STEP / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
-            }
+            rk4_step(z_node + j as f64 * STEP, &mut y, z_node < Z_MIXED);
         }
         y
     }

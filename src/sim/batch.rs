@@ -153,6 +153,20 @@ impl Batch {
         Ok(())
     }
 
+    /// `Ok` when a flat buffer of `len` values holds `per` values for each simulation; else
+    /// the error, starting with `what`.
+    fn check_len(&self, what: &str, per: usize, len: usize) -> Result<()> {
+        let n = self.sims.len();
+        if len == per * n {
+            Ok(())
+        } else {
+            Err(Error::Simulation(format!(
+                "{what}: expected {} values ({n} simulations × {per}), got {len}",
+                per * n
+            )))
+        }
+    }
+
     /// Write every simulation's current controls into `out` (see the layout): its inputs as
     /// the scenario, the trim, events and earlier calls left them, then the external loads.
     /// Start a buffer for [`Batch::set_controls`] from this: that call sets *every* control,
@@ -163,14 +177,7 @@ impl Batch {
     /// A buffer of the wrong length.
     pub fn controls(&self, out: &mut [f64]) -> Result<()> {
         let c = self.control_len();
-        if out.len() != c * self.sims.len() {
-            return Err(Error::Simulation(format!(
-                "batch controls: expected {} values ({} simulations × {c}), got {}",
-                c * self.sims.len(),
-                self.sims.len(),
-                out.len()
-            )));
-        }
+        self.check_len("batch controls", c, out.len())?;
         for (sim, ctl) in self.sims.iter().zip(out.chunks_exact_mut(c)) {
             let (inputs, loads) = ctl.split_at_mut(self.inputs);
             inputs.copy_from_slice(sim.model().vehicle.input_values());
@@ -190,14 +197,7 @@ impl Batch {
     /// and the control); nothing changes then.
     pub fn set_controls(&mut self, controls: &[f64]) -> Result<()> {
         let c = self.control_len();
-        if controls.len() != c * self.sims.len() {
-            return Err(Error::Simulation(format!(
-                "batch controls: expected {} values ({} simulations × {c}), got {}",
-                c * self.sims.len(),
-                self.sims.len(),
-                controls.len()
-            )));
-        }
+        self.check_len("batch controls", c, controls.len())?;
         if let Some(k) = controls.iter().position(|v| !v.is_finite()) {
             return Err(Error::Simulation(format!(
                 "batch controls: simulation {}, control '{}' is not finite ({})",
@@ -244,14 +244,7 @@ impl Batch {
     /// A buffer of the wrong length.
     pub fn observe(&mut self, obs: &mut [f64]) -> Result<()> {
         let o = self.observation_len();
-        if obs.len() != o * self.sims.len() {
-            return Err(Error::Simulation(format!(
-                "batch observation: expected {} values ({} simulations × {o}), got {}",
-                o * self.sims.len(),
-                self.sims.len(),
-                obs.len()
-            )));
-        }
+        self.check_len("batch observation", o, obs.len())?;
         for (s, out) in self.sims.iter_mut().zip(obs.chunks_exact_mut(o)) {
             s.observe(out)?;
         }

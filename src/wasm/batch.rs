@@ -32,6 +32,19 @@ impl JsBatch {
         }
     }
 
+    /// `Ok` when a JS array of `len` values is exactly the controls' length.
+    fn check_controls_len(&self, what: &str, len: u32) -> Result<(), JsError> {
+        if len as usize == self.controls.len() {
+            return Ok(());
+        }
+        Err(JsError::new(&format!(
+            "{what}: expected {} values ({} simulations × {}), got {len}",
+            self.controls.len(),
+            self.inner.len(),
+            self.inner.control_len()
+        )))
+    }
+
     fn index(&self, i: JsValue, what: &str) -> Result<usize, JsError> {
         let i = number_arg(&i, what)?;
         if i.fract() != 0.0 || i < 0.0 || i >= self.inner.len() as f64 {
@@ -122,17 +135,10 @@ impl JsBatch {
     ) -> Result<(), JsError> {
         let out: Float64Array = float64_array(&out, "controls: out")?;
         // Exactly the length setControls takes (a longer array would be left half written).
-        if out.length() as usize != self.controls.len() {
-            return Err(JsError::new(&format!(
-                "controls: expected {} values ({} simulations × {}), got {}",
-                self.controls.len(),
-                self.inner.len(),
-                self.inner.control_len(),
-                out.length()
-            )));
-        }
+        self.check_controls_len("controls", out.length())?;
         self.inner.controls(&mut self.controls).map_err(js_error)?;
-        copy_into(&out, &self.controls, "controls")
+        out.copy_from(&self.controls);
+        Ok(())
     }
 
     /// Set every simulation's controls from a Float64Array of `length × controlNames().length`.
@@ -144,15 +150,7 @@ impl JsBatch {
         #[wasm_bindgen(unchecked_param_type = "Float64Array")] controls: JsValue,
     ) -> Result<(), JsError> {
         let controls: Float64Array = float64_array(&controls, "setControls: controls")?;
-        if controls.length() as usize != self.controls.len() {
-            return Err(JsError::new(&format!(
-                "setControls: expected {} values ({} simulations × {}), got {}",
-                self.controls.len(),
-                self.inner.len(),
-                self.inner.control_len(),
-                controls.length()
-            )));
-        }
+        self.check_controls_len("setControls", controls.length())?;
         controls.copy_to(&mut self.controls);
         self.inner.set_controls(&self.controls).map_err(js_error)
     }

@@ -32,6 +32,30 @@ pub fn update_golden(path: &str, contents: &str) {
     }
 }
 
+/// Compare report digests ([`report_digests`]) with the golden ones: one per case, and every
+/// pinned case's data and report equal (its files are checked by SHA-256, so they can only
+/// be the golden ones); an unpinned case (03, 08, 16) is compared when its files are the
+/// golden ones (a complete NASA copy has others for it). `changed` says what a report that
+/// differs means.
+pub fn assert_reports_match_golden(now: &serde_json::Value, golden: &serde_json::Value, changed: &str) {
+    let now = now.as_object().unwrap();
+    assert_eq!(now.len(), aloft::check::case_ids().len(), "a digest per case");
+    for (id, entry) in now {
+        let pinned = aloft::check::case_spec(id).unwrap().pinned();
+        if !pinned && golden[id]["data"] != entry["data"] {
+            eprintln!(
+                "case {id}: unpinned, with NASA files other than the golden ones; its digest is not compared"
+            );
+            continue;
+        }
+        assert_eq!(
+            entry["data"], golden[id]["data"],
+            "case {id}: its pinned files digest differently"
+        );
+        assert_eq!(entry["report"], golden[id]["report"], "case {id}: {changed}");
+    }
+}
+
 /// The golden digest key, and the scenario (JSON), of a run whose initial velocity is given as
 /// a speed, heading and flight-path angle (trigonometry at the scenario's reading, which must
 /// round the same natively and in wasm): case 9's cannonball at awkward angles.

@@ -85,22 +85,12 @@ pub struct Skipped {
     pub reason: String,
 }
 
-/// The fastest and the median of run times (the median of an even count is the mean of the
-/// middle two).
+/// The fastest and the median of run times (the verification's median: of an even count,
+/// the mean of the middle two); NaN for none.
 #[must_use]
 pub fn min_median(times: &[f64]) -> (f64, f64) {
     let mut t = times.to_vec();
-    t.sort_by(f64::total_cmp);
-    let n = t.len();
-    if n == 0 {
-        return (f64::NAN, f64::NAN);
-    }
-    let median = if n % 2 == 1 {
-        t[n / 2]
-    } else {
-        0.5 * (t[n / 2 - 1] + t[n / 2])
-    };
-    (t[0], median)
+    check::median_spread(&mut t, false).map_or((f64::NAN, f64::NAN), |(median, lo, _)| (lo, median))
 }
 
 /// The largest distance of `alt_ft` (at `times`) from the median of NASA's tools for case
@@ -550,7 +540,6 @@ fn baseline_rows(
     list: &[Workload],
     files: &dyn Files,
 ) -> Result<Vec<Row>, String> {
-    use aloft::math::{DQuat, DVec3};
     let ft = aloft::units::FT;
     let mut rows = Vec::new();
     for w in list {
@@ -560,19 +549,19 @@ fn baseline_rows(
         let s = scenario(w, files)?;
         let (duration, output_step) = (s.duration, s.output_step);
         let samples = (duration / output_step).round() as usize + 1;
+        // Both baselines start from aloft's initial state (ECI = ECEF at t = 0).
+        let sim = Simulation::new(s.clone()).map_err(|e| e.to_string())?;
         let (engine, mut cmd) = match s.integrator {
             aloft::scenario::IntegratorSpec::Rk4 { step } => {
                 let ic = s.initial;
                 let g = ic.position;
                 // The Earth-relative velocity (ft/s) and body rates (JSBSim's ic/u-fps, ...,
-                // ic/p-rad_sec, ...) in body axes, from aloft's initial state (ECI = ECEF at t = 0).
-                let sim = Simulation::new(s.clone()).map_err(|e| e.to_string())?;
-                let x = sim.state_vector();
-                let q = DQuat::from_xyzw(x[7], x[8], x[9], x[6]);
+                // ic/p-rad_sec, ...) in body axes.
+                let rb = sim.rigid_body();
+                let to_body = rb.q_eci_from_b.inverse();
                 let omega = s.planet.shape.omega_vec();
-                let (p_eci, v_eci) = (DVec3::new(x[0], x[1], x[2]), DVec3::new(x[3], x[4], x[5]));
-                let v_b = q.inverse() * (v_eci - omega.cross(p_eci)) / ft;
-                let w_b_e = DVec3::new(x[10], x[11], x[12]) - q.inverse() * omega;
+                let v_b = to_body * (rb.v_eci - omega.cross(rb.p_eci)) / ft;
+                let w_b_e = rb.w_b_i - to_body * omega;
                 let deg = aloft::units::DEG;
                 let mut c = std::process::Command::new(py);
                 c.arg(root.join("bench/jsbsim_ball.py"))
@@ -602,7 +591,6 @@ fn baseline_rows(
             }
             aloft::scenario::IntegratorSpec::DormandPrince(tol) => {
                 // The same Dormand-Prince pair at the same settings, from the same state.
-                let sim = Simulation::new(s.clone()).map_err(|e| e.to_string())?;
                 let state: Vec<String> = sim.state_vector()[..13].iter().map(|&v| arg(v)).collect();
                 let mut c = std::process::Command::new(py);
                 c.arg(root.join("bench/scipy_ball.py"));
