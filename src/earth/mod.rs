@@ -23,6 +23,10 @@ pub const WGS84_J2: f64 = 1.082_629_82e-3;
 /// Radius of the round planet of NESC cases 4 and 5, m (20 902 254.53 ft).
 pub const ROUND_EARTH_R: f64 = 6_371_007.180_9;
 
+/// The exact power of two (2⁻²²) by which [`Ellipsoid::local_vertical`] scales coordinates,
+/// so that an Earth radius is about 1.5 in its homogeneous iteration.
+const SCALE: f64 = 1.0 / 4_194_304.0;
+
 /// Geodetic coordinates. Angles in radians, height in metres above the reference surface.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Geodetic {
@@ -204,9 +208,9 @@ impl Ellipsoid {
     /// above the ellipsoid and the sines and cosines of the geodetic latitude and of the
     /// longitude, which is all the equations of motion need of the geodetic position.
     ///
-    /// Two Bowring iterations on the reduced latitude, each a pair of normalisations
-    /// (`tan β = (b/a) tan φ`, then `tan φ = (z + e'² b sin³β) / (ρ − e² a cos³β)`), from
-    /// `tan β = a z / (b ρ)`; the height is `ρ cos φ + z sin φ − a √(1 − e² sin² φ)`. Away from
+    /// Two Bowring iterations on the reduced latitude (`tan β = (b/a) tan φ`, then
+    /// `tan φ = (z + e'² b sin³β) / (ρ − e² a cos³β)`), from `tan β = a z / (b ρ)`, in the
+    /// homogeneous form of [`Ellipsoid::bowring`]: five square roots and four divisions. Away from
     /// the centre this agrees with [`Ellipsoid::to_geodetic`] to 1e-8 m in height and 1e-15
     /// in the sines (`tests/geodesy.rs` checks both from −5 km to 2000 km, poles included),
     /// at a third of the cost.
@@ -231,24 +235,7 @@ impl Ellipsoid {
                 cos_lon,
             };
         }
-        let (a, b, e2) = (self.a, self.b(), self.e2);
-        let ep2 = e2 / (1.0 - e2);
-        let unit = |x: f64, y: f64| {
-            let n = f::sqrt(x * x + y * y);
-            if n == 0.0 {
-                (1.0, 0.0)
-            } else {
-                (x / n, y / n)
-            }
-        };
-        // (cos, sin) of the reduced latitude β, then of the geodetic latitude φ.
-        let (mut cb, mut sb) = unit(b * rho, a * p.z);
-        let (mut cp, mut sp) = (cb, sb);
-        for _ in 0..2 {
-            (cp, sp) = unit(rho - e2 * a * cb * cb * cb, p.z + ep2 * b * sb * sb * sb);
-            (cb, sb) = unit(a * cp, b * sp);
-        }
-        let alt = rho * cp + p.z * sp - a * f::sqrt(1.0 - e2 * sp * sp);
+        let (cp, sp, alt) = self.bowring(rho, p.z, 2);
         LocalVertical {
             alt,
             sin_lat: sp,
@@ -268,19 +255,37 @@ impl Ellipsoid {
         if self.is_sphere() {
             return f::sqrt(rho2 + p.z * p.z) - self.a;
         }
-        let rho = f::sqrt(rho2);
-        let (a, b, e2) = (self.a, self.b(), self.e2);
-        let ep2 = e2 / (1.0 - e2);
-        let (bx, by) = (b * rho, a * p.z);
-        let n = f::sqrt(bx * bx + by * by);
-        if n == 0.0 {
-            return -b;
+        self.bowring(f::sqrt(rho2), p.z, 1).2
+    }
+
+    /// `iterations` of Bowring's iteration for the geodetic latitude of the point at distance
+    /// `rho` from the polar axis and `z` from the equatorial plane (m), from the reduced
+    /// latitude `tan β = a z / (b ρ)`: its cosine, its sine and the height
+    /// `ρ cos φ + z sin φ − a √(1 − e² sin² φ)`.
+    ///
+    /// In homogeneous form: a direction (x, y) stands for the unit vector (x, y)/‖(x, y)‖, so
+    /// each normalisation but the last is a factor ‖·‖³ on the other term instead of two
+    /// divisions. β from φ is the direction (cos φ, (b/a) sin φ); φ from β = (x, y)/n is
+    /// (ρ − e² a x³/n³, z + e'² b y³/n³), times n³. The coordinates are first scaled by an
+    /// exact power of two (an Earth radius becomes about 1.5), so that the iterates (of degree
+    /// up to 13 in them after two iterations) neither overflow nor underflow anywhere from
+    /// 1e-5 m to 1e18 m from the centre.
+    #[inline]
+    fn bowring(&self, rho: f64, z: f64, iterations: usize) -> (f64, f64, f64) {
+        let (rho, z) = (rho * SCALE, z * SCALE);
+        let (a, b, e2) = (self.a * SCALE, self.b() * SCALE, self.e2);
+        let (ea, eb, ba) = (e2 * a, e2 / (1.0 - e2) * b, b / a);
+        let (mut x, mut y) = (ba * rho, z);
+        let (mut px, mut py) = (rho, z);
+        for _ in 0..iterations {
+            let n = f::sqrt(x * x + y * y);
+            let n3 = n * n * n;
+            (px, py) = (rho * n3 - ea * x * x * x, z * n3 + eb * y * y * y);
+            (x, y) = (px, ba * py);
         }
-        let (cb, sb) = (bx / n, by / n);
-        let (x, y) = (rho - e2 * a * cb * cb * cb, p.z + ep2 * b * sb * sb * sb);
-        let m = f::sqrt(x * x + y * y);
-        let (cp, sp) = (x / m, y / m);
-        rho * cp + p.z * sp - a * f::sqrt(1.0 - e2 * sp * sp)
+        let m = f::sqrt(px * px + py * py);
+        let (cp, sp) = if m == 0.0 { (1.0, 0.0) } else { (px / m, py / m) };
+        (cp, sp, (rho * cp + z * sp - a * f::sqrt(1.0 - e2 * sp * sp)) / SCALE)
     }
 
     /// `C_ecef_from_ned` from the sines and cosines of latitude and longitude.
