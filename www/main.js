@@ -12,10 +12,15 @@ function setStatus(status, text) {
 }
 
 function showError(message) {
+  showNotice(message);
+  setStatus("error", "Error");
+}
+
+/** A message above the case that leaves the page's status as it is (the case shown is fine). */
+function showNotice(message) {
   const box = $("#message");
   box.textContent = message;
   box.hidden = false;
-  setStatus("error", "Error");
 }
 
 function fmt(x) {
@@ -636,19 +641,54 @@ function decodeScenario(text) {
   return JSON.parse(new TextDecoder().decode(Uint8Array.from(bin, (c) => c.charCodeAt(0))));
 }
 
+/**
+ * What the URL's hash asks for: `{ id, edited, problem }`, or null without a case in it. A
+ * link the page cannot follow says why in `problem` (an unknown case: `id` null; a scenario
+ * that is not base64url JSON: `edited` null), so that it is never silently replaced.
+ */
 function fromHash() {
   const params = new URLSearchParams(location.hash.slice(1));
   const id = params.get("case");
-  if (!aloft.caseIds().includes(id)) return null;
-  let edited = null;
+  if (id === null) return null;
+  if (!aloft.caseIds().includes(id)) {
+    return { id: null, edited: null, problem: `This link names case '${id}', which is not one of aloft's check-cases (${aloft.caseIds().join(", ")}).` };
+  }
   if (params.get("scenario")) {
     try {
-      edited = decodeScenario(params.get("scenario"));
+      return { id, edited: decodeScenario(params.get("scenario")), problem: null };
     } catch {
-      showError("The scenario in this link could not be read; showing the case as defined.");
+      return { id, edited: null, problem: "The scenario in this link could not be read (it is not base64url-encoded JSON)." };
     }
   }
-  return { id, edited };
+  return { id, edited: null, problem: null };
+}
+
+/**
+ * Show what a link asks for. One the page cannot follow (an unknown case, a scenario it cannot
+ * read or run) shows the case as defined, or keeps the one on screen, says why above it, and
+ * leaves the link in the address bar as it was.
+ */
+async function showLink(target) {
+  const link = location.hash;
+  let problem = target.problem;
+  if (target.id === null && shown) {
+    select.value = shown.id;
+    showNotice(`${problem} Still showing case ${shown.id}.`);
+    return;
+  }
+  const id = target.id ?? "01";
+  if (!problem && id === shown?.id && sameScenario(target.edited, shown?.edited)) return;
+  select.value = id;
+  try {
+    await show(id, target.edited);
+  } catch (e) {
+    problem = `The scenario in this link could not be run: ${e.message ?? e}.`;
+    await show(id);
+  }
+  if (problem) {
+    showNotice(`${problem} Showing case ${id} as defined instead.`);
+    history.replaceState(null, "", link);
+  }
 }
 
 // ---------------------------------------------------------------- the editor
@@ -1009,19 +1049,9 @@ async function main() {
   });
   window.addEventListener("hashchange", () => {
     const target = fromHash();
-    if (target && (target.id !== shown?.id || !sameScenario(target.edited, shown?.edited))) {
-      select.value = target.id;
-      show(target.id, target.edited).catch((e) => showError(`The scenario in this link: ${e.message ?? e}`));
-    }
+    if (target) showLink(target).catch((e) => showError(`The page failed: ${e.message ?? e}`));
   });
-  const target = fromHash() ?? { id: "01", edited: null };
-  select.value = target.id;
-  try {
-    await show(target.id, target.edited);
-  } catch (e) {
-    showError(`The scenario in this link: ${e.message ?? e}`);
-    await show(target.id);
-  }
+  await showLink(fromHash() ?? { id: "01", edited: null, problem: null });
 }
 
 main().catch((e) => showError(`The page failed: ${e.message ?? e}`));

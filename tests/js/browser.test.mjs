@@ -492,6 +492,31 @@ test("the scenario editor runs an edited case in the browser exactly as the CLI 
   await page.close();
 });
 
+test("a link the page cannot follow says why, shows the case as defined and keeps the link", async () => {
+  const { page, errors } = await open();
+  const bad = caseScenario("09");
+  delete bad.verification;
+  bad.initial.altitude = "100 fts";
+  for (const [hash, id, says] of [
+    [`#case=09&scenario=${Buffer.from(JSON.stringify(bad)).toString("base64url")}`, "09", /^The scenario in this link could not be run: .*initial\.altitude.*fts.* Showing case 09 as defined instead\.$/],
+    ["#case=09&scenario=not*base64", "09", /^The scenario in this link could not be read \(it is not base64url-encoded JSON\)\. Showing case 09 as defined instead\.$/],
+    ["#case=99", "01", /^This link names case '99', which is not one of aloft's check-cases \(01, .*\)\. Showing case 01 as defined instead\.$/],
+  ]) {
+    await page.goto("about:blank");
+    await page.goto(`${base}${hash}`);
+    await page.waitForFunction(() => document.body.dataset.status === "ready" && !document.querySelector("#message").hidden, null, { timeout: 60_000 });
+    assert.match(await page.textContent("#message"), says, hash);
+    assert.match(await page.textContent("#case-title"), new RegExp(`^Case ${id}: `), hash);
+    assert.equal(await page.evaluate(() => location.hash), hash, "the link is left as it was");
+  }
+  // Followed from a page already showing a case, an unknown case keeps that one.
+  await page.evaluate(() => { location.hash = "#case=7"; });
+  await page.waitForFunction(() => /Still showing case 01\.$/.test(document.querySelector("#message").textContent));
+  assert.match(await page.textContent("#case-title"), /^Case 01: /);
+  assert.deepEqual(errors, []);
+  await page.close();
+});
+
 test("an edited scenario that records only some channels shows the rest as not recorded", async () => {
   const { page, errors } = await open();
   const scenario = caseScenario("09");
