@@ -280,10 +280,14 @@ pub fn unit_table() -> String {
 }
 
 /// A number for a message: as Rust prints it, unless it is so large or small that its
-/// digits would run on; then in scientific notation (`1e20`, not 21 digits).
+/// digits would run on; then in scientific notation (`1e20`, not 21 digits). Infinities are
+/// `Infinity` and `-Infinity`, as JSON and JavaScript write them (Rust's `inf` is read by
+/// few), and NaN is `NaN`.
 #[must_use]
 pub fn show(x: f64) -> String {
-    if x == 0.0 || !x.is_finite() || (1e-4..1e15).contains(&x.abs()) {
+    if x.is_infinite() {
+        if x > 0.0 { "Infinity" } else { "-Infinity" }.to_string()
+    } else if x == 0.0 || x.is_nan() || (1e-4..1e15).contains(&x.abs()) {
         format!("{x}")
     } else {
         format!("{x:e}")

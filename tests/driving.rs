@@ -310,18 +310,56 @@ fn a_snapshot_restores_whatever_is_recorded_and_whenever_it_was_first_taken() {
             .restore(&bytes)
             .unwrap_or_else(|e| panic!("{label} into a batch: {e}"));
     }
-    // Names are not the run either; the physics is.
+    // Names are not the run either, nor how it starts (the restored state replaces that)
+    // or where run() ends; the physics is.
     let mut renamed = v.clone();
     renamed["name"] = "another name".into();
     renamed["description"] = "another description".into();
-    sim(&renamed).restore(&late.snapshot()).unwrap();
+    renamed["initial"]["altitude"] = "2000 ft".into();
+    renamed["duration"] = "5 s".into();
+    // (Case 9 starts on the ground, so without ground contact; started above it, a scenario
+    // stops there unless told not to, and that is another stop condition.)
+    refused(
+        &mut sim(&renamed),
+        &late.snapshot(),
+        "not this simulation's stop conditions (",
+        "higher",
+    );
+    renamed["stop"] = json!({"ground": false});
+    let mut into = sim(&renamed);
+    into.restore(&late.snapshot()).unwrap();
+    assert_eq!(into.state_vector(), late.state_vector());
+    assert_eq!(
+        into.initial_conditions(),
+        sim(&renamed).initial_conditions(),
+        "its own start"
+    );
+    // The restored state is the first sample of the new history, as after set_recording.
+    assert_eq!(into.recorder().time(), &[2.0]);
+    let mut reference = sim(&v);
+    reference.run_until(2.0).unwrap();
+    assert_eq!(
+        into.recorder().channel("altitudeMsl_ft").unwrap(),
+        &reference.recorder().channel("altitudeMsl_ft").unwrap()[20..]
+    );
+    into.run_until(2.5).unwrap();
+    assert_eq!(into.recorder().time().len(), 6);
     let mut heavier = v.clone();
     heavier["vehicle"]["mass"] = "2 slug".into();
     refused(
         &mut sim(&heavier),
         &late.snapshot(),
-        "another scenario",
+        "snapshot: it is of another scenario: not this simulation's vehicle (a snapshot restores \
+         into a simulation with the same planet, vehicle, integrator, output step, events, stop \
+         conditions)",
         "heavier",
+    );
+    heavier["stop"] = json!({"when": [{"channel": "mach", "above": 3}]});
+    refused(
+        &mut sim(&heavier),
+        &late.snapshot(),
+        "not this simulation's vehicle and stop conditions (",
+        "heavier, stopping",
     );
 }
 
@@ -418,54 +456,66 @@ fn every_snapshot_of_a_run_restores_and_sealed_nonsense_does_not() {
         let mut c = sim(&v);
         c.run_until(1.0).unwrap();
         let refuse = |c: &mut Simulation, bytes: &[u8], says: &str| refused(c, bytes, says, label);
-        // Body offsets: 20 time, 28 step count, 36 next output, 53 state (u32 length, values).
+        // Body offsets: after the magic, the version and a fingerprint per part, the time, the
+        // step count, the next output, the next event, the pending flag, the state (u32
+        // length, values).
+        let time_at = 12 + 8 * aloft::sim::SNAPSHOT_PARTS.len();
+        let output_at = time_at + 16;
+        let state_at = time_at + 33 + 4;
         refuse(
             &mut c,
-            &resealed(mid, |b| put_f64(b, 20, f64::NAN)),
+            &resealed(mid, |b| put_f64(b, time_at, f64::NAN)),
             "its time NaN s is not a time of a run",
         );
         refuse(
             &mut c,
-            &resealed(mid, |b| put_f64(b, 20, -0.5)),
+            &resealed(mid, |b| put_f64(b, time_at, -0.5)),
             "its time -0.5 s is not a time of a run",
         );
         refuse(
             &mut c,
-            &resealed(mid, |b| b[36..44].copy_from_slice(&u64::MAX.to_le_bytes())),
+            &resealed(mid, |b| {
+                b[output_at..output_at + 8].copy_from_slice(&u64::MAX.to_le_bytes())
+            }),
             "beyond any run's",
         );
         refuse(
             &mut c,
-            &resealed(mid, |b| b[36..44].copy_from_slice(&0u64.to_le_bytes())),
+            &resealed(mid, |b| {
+                b[output_at..output_at + 8].copy_from_slice(&0u64.to_le_bytes())
+            }),
             "its output count 0 is not one a run has at its time",
         );
         // Two behind at an output time without a pending sample: no run has that (the fuzz
         // target found one that restored and then made a snapshot no run could restore).
-        let count = u64::from_le_bytes(mid[36..44].try_into().unwrap());
+        let count = u64::from_le_bytes(mid[output_at..output_at + 8].try_into().unwrap());
         refuse(
             &mut c,
-            &resealed(mid, |b| b[36..44].copy_from_slice(&(count - 2).to_le_bytes())),
+            &resealed(mid, |b| {
+                b[output_at..output_at + 8].copy_from_slice(&(count - 2).to_le_bytes())
+            }),
             "is not one a run has at its time",
         );
         refuse(
             &mut c,
-            &resealed(mid, |b| put_f64(b, 57 + 8, f64::INFINITY)),
+            &resealed(mid, |b| put_f64(b, state_at + 8, f64::INFINITY)),
             "its state hold a value that is not finite",
         );
         if label == "rk4" {
             refuse(
                 &mut c,
-                &resealed(mid, |b| put_f64(b, 20, 1.234)),
+                &resealed(mid, |b| put_f64(b, time_at, 1.234)),
                 "is not that of step",
             );
-            // A sample pending one step after an output, where none is due (byte 52 is the
-            // pending flag): restored, its recording would count one sample too many.
+            // A sample pending one step after an output, where none is due (the byte before
+            // the state's length is the pending flag): restored, its recording would count
+            // one sample too many.
             let mut one = sim(&v);
             one.run_until(1.0).unwrap();
             one.step().unwrap();
             refuse(
                 &mut c,
-                &resealed(&one.snapshot(), |b| b[52] = 1),
+                &resealed(&one.snapshot(), |b| b[state_at - 5] = 1),
                 "where no sample is due",
             );
         }

@@ -110,6 +110,12 @@ fn unphysical_values_are_rejected() {
         e.contains("output_step") && e.contains("not a whole multiple"),
         "{e}"
     );
+    // A duration between two RK4 steps would end the run after it.
+    let e = error_of(|v| v["duration"] = "30.005 s".into());
+    assert_eq!(
+        e,
+        "scenario: duration: 30.005 s is not a whole multiple of the RK4 step 0.01 s"
+    );
     let e = error_of(|v| v["duration"] = "0 s".into());
     assert_eq!(e, "scenario: duration: must be positive, got 0");
     let e = error_of(|v| v["planet"] = "mars".into());
@@ -236,6 +242,14 @@ fn verification_sections_are_checked() {
     );
     // The simulation itself ignores the section: a case file runs as a scenario.
     assert!(parse(&base()).is_ok());
+    // What runs a scenario checks a section it has, and a null one is absent (JS's
+    // `{...caseScenario(id), verification: undefined}`).
+    let mut v = base();
+    assert!(aloft::check::check_verification_section(&v).is_ok());
+    v["verification"]["channels"][0] = "altitude_ft".into();
+    assert!(aloft::check::check_verification_section(&v).is_err());
+    v["verification"] = serde_json::Value::Null;
+    assert!(aloft::check::check_verification_section(&v).is_ok());
 }
 
 #[test]

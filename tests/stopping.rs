@@ -234,10 +234,27 @@ fn bad_stop_conditions_name_the_field() {
         e.starts_with("scenario: stop.ground: expected true, false"),
         "{e}"
     );
-    // A condition that holds at the start stops the run at once, and says so.
+    // A condition that holds at the start is refused: the run could not take a step.
     v["stop"] = json!({"when": [{"channel": "altitudeMsl_ft", "below": 1000}]});
-    let s = sim(&v);
-    let stop = s.stop().unwrap();
-    assert_eq!(stop.time, 0.0);
-    assert!(stop.message.ends_with("at the start"), "{}", stop.message);
+    let Err(e) = Simulation::new(Scenario::from_value(&v, &NoFiles).unwrap()) else {
+        panic!("a run stopped at its start was built");
+    };
+    let e = e.to_string();
+    assert_eq!(
+        e,
+        "simulation: stop condition 0: altitudeMsl_ft below 1000 holds at the start, so the run \
+         could not take a step: change the initial conditions or the stop conditions"
+    );
+    // So are initial conditions that make one hold, and the simulation is unchanged.
+    v["stop"] = json!({"when": [{"channel": "altitudeMsl_ft", "below": 10}]});
+    let mut s = sim(&v);
+    s.run_until(1.0).unwrap();
+    let (t, x) = (s.time(), s.state_vector().to_vec());
+    let mut low = *s.initial_conditions();
+    low.position.alt = 1.0;
+    let e = s.reset_to(low).unwrap_err().to_string();
+    assert!(e.contains("holds at the start"), "{e}");
+    assert_eq!((s.time(), s.state_vector()), (t, &x[..]));
+    s.reset();
+    assert!(s.stop().is_none());
 }

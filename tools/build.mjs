@@ -34,6 +34,8 @@ const manifest = JSON.parse(readFileSync(path.join(root, "pkg/package.json"), "u
 manifest.main = "index.js";
 manifest.types = "index.d.ts";
 manifest.files = [...new Set(["index.js", "index.d.ts", "README.md", ...manifest.files])];
+// The Node the package needs, as the workspace's (npm warns on an older one).
+manifest.engines = JSON.parse(readFileSync(path.join(root, "package.json"), "utf8")).engines;
 writeFileSync(path.join(root, "pkg/package.json"), `${JSON.stringify(manifest, null, 2)}\n`);
 // The page's module is built for size (profile "web" in Cargo.toml: a fifth less to download).
 run("wasm-pack", ["build", "--profile", "web", "--target", "web", "--out-dir", "www/pkg", "--no-pack", "--", "--features", "web"]);

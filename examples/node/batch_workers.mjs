@@ -75,11 +75,22 @@ if (!isMainThread) {
   parentPort.postMessage(fly(workerData));
 } else {
   const args = process.argv.slice(2);
-  const option = (name, fallback) => (args.includes(name) ? Number(args[args.indexOf(name) + 1]) : fallback);
-  const total = option("--vehicles", 200);
+  const option = (name, fallback, ok, what) => {
+    if (!args.includes(name)) return fallback;
+    const value = Number(args[args.indexOf(name) + 1]);
+    if (!ok(value)) {
+      console.error(`batch_workers: ${name} must be ${what}, got '${args[args.indexOf(name) + 1]}'`);
+      process.exit(2);
+    }
+    return value;
+  };
+  const whole = (x) => Number.isInteger(x) && x >= 1;
+  const total = option("--vehicles", 200, whole, "a whole number of vehicles, at least 1");
   const data = args.includes("--data") ? args[args.indexOf("--data") + 1] : undefined;
-  const seconds = option("--seconds", 10);
-  const workers = option("--workers", os.availableParallelism());
+  // Whole tenths: the control loop runs ten times a second.
+  const seconds = option("--seconds", 10, (x) => x > 0 && Math.abs(x * 10 - Math.round(x * 10)) < 1e-9, "a positive number of tenths of a second");
+  // No more workers than vehicles: each worker flies at least one.
+  const workers = Math.min(total, option("--workers", os.availableParallelism(), whole, "a whole number of workers, at least 1"));
 
   const one = fly({ first: 0, count: total, total, seconds, data });
   console.log(`1 thread:   ${total} F-16s for ${seconds} s in ${one.elapsed.toFixed(3)} s, ${Math.round(one.steps / one.elapsed)} vehicle-steps/s`);
@@ -103,7 +114,7 @@ if (!isMainThread) {
   const stepping = Math.max(...results.map((r) => r.elapsed));
   const steps = results.reduce((n, r) => n + r.steps, 0);
   console.log(
-    `${workers} threads:  ${total} F-16s for ${seconds} s in ${stepping.toFixed(3)} s of stepping ` +
+    `${workers} thread${workers === 1 ? ": " : "s:"}  ${total} F-16s for ${seconds} s in ${stepping.toFixed(3)} s of stepping ` +
       `(${wall.toFixed(3)} s with the workers' start-up), ${Math.round(steps / stepping)} vehicle-steps/s`,
   );
   const joined = new Float64Array(total * one.observationLength);

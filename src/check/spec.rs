@@ -107,7 +107,9 @@ impl CaseDef {
 /// # Errors
 /// As [`VerificationSpec::from_value`].
 pub fn check_verification_section(v: &Value) -> Result<()> {
-    if v.get("verification").is_some() {
+    // Null is absent, as for every optional field (`{...caseScenario(id), verification:
+    // undefined}` is how JS strips the section).
+    if v.get("verification").is_some_and(|s| !s.is_null()) {
         VerificationSpec::from_value(v)?;
     }
     Ok(())

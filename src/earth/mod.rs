@@ -285,7 +285,11 @@ impl Ellipsoid {
         }
         let m = f::sqrt(px * px + py * py);
         let (cp, sp) = if m == 0.0 { (1.0, 0.0) } else { (px / m, py / m) };
-        (cp, sp, (rho * cp + z * sp - a * f::sqrt(1.0 - e2 * sp * sp)) / SCALE)
+        (
+            cp,
+            sp,
+            (rho * cp + z * sp - a * f::sqrt(1.0 - e2 * sp * sp)) / SCALE,
+        )
     }
 
     /// `C_ecef_from_ned` from the sines and cosines of latitude and longitude.

@@ -297,16 +297,20 @@ impl Scenario {
             ));
         }
         if let IntegratorSpec::Rk4 { step } = integrator {
-            let ratio = output_step / step;
-            if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
-                return Err(top.err(
-                    "output_step",
-                    format!(
-                        "{} s is not a whole multiple of the RK4 step {} s",
-                        show(output_step),
-                        show(step)
-                    ),
-                ));
+            // The run ends and records on the step grid: a duration between two steps would
+            // end after it, and an output time between two steps would be recorded late.
+            for (key, value) in [("output_step", output_step), ("duration", duration)] {
+                let ratio = value / step;
+                if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+                    return Err(top.err(
+                        key,
+                        format!(
+                            "{} s is not a whole multiple of the RK4 step {} s",
+                            show(value),
+                            show(step)
+                        ),
+                    ));
+                }
             }
         }
         let trim = top

@@ -203,7 +203,7 @@ impl Batch {
                 "batch controls: simulation {}, control '{}' is not finite ({})",
                 k / c,
                 self.control_names()[k % c],
-                controls[k]
+                crate::units::show(controls[k])
             )));
         }
         for (sim, ctl) in self.sims.iter_mut().zip(controls.chunks_exact(c)) {
@@ -223,7 +223,7 @@ impl Batch {
 
     /// Advance every simulation that has not stopped by one step. A simulation that stops
     /// (a condition, or a state that is no longer finite) stays stopped until it is reset;
-    /// the others go on.
+    /// the others go on. The scenario's duration stops none (as with [`Simulation::step`]).
     ///
     /// Returns how many simulations are still running.
     pub fn step(&mut self) -> usize {

@@ -34,7 +34,7 @@ pub use crate::scenario::MAX_SAMPLES;
 pub use batch::{Batch, LOAD_CONTROLS};
 pub use observe::OBSERVATION;
 pub use recorder::{Fnv64, Full, Recorder};
-pub use snapshot::VERSION as SNAPSHOT_VERSION;
+pub use snapshot::{FINGERPRINTED as SNAPSHOT_PARTS, VERSION as SNAPSHOT_VERSION};
 
 use crate::dynamics::{InitialConditions, Model, Outputs, RigidBody, N_RIGID};
 use crate::error::{Error, Result};
@@ -191,8 +191,8 @@ pub struct Simulation {
     stopped: Option<Stop>,
     /// Channels appended to the observation.
     observed: Vec<observe::Observed>,
-    /// The scenario's fingerprint for snapshots, computed when first needed.
-    fingerprint: std::sync::OnceLock<u64>,
+    /// The scenario's fingerprints for snapshots, computed when first needed.
+    fingerprint: std::sync::OnceLock<[u64; snapshot::FINGERPRINTED.len()]>,
 }
 
 impl Simulation {
@@ -303,13 +303,14 @@ impl Simulation {
                     .into(),
             ));
         }
+        self.probe_start(&x)?;
         self.start.initial = initial;
         self.x.copy_from_slice(&x);
         self.start.initial_x = x;
         self.start.initial_inputs = self.model.vehicle.input_values().to_vec();
         self.rewind();
         self.record_current()?;
-        self.start_probes();
+        self.probe_values.copy_from_slice(&self.probe_scratch);
         Ok(())
     }
 
@@ -573,7 +574,11 @@ impl Simulation {
         self.rewind();
         // The recorder held this sample before, so its memory is there.
         let _ = self.record_current();
-        self.start_probes();
+        // The start the simulation was built or reset to: no stop condition holds there.
+        let x = std::mem::take(&mut self.x);
+        let _ = self.probe_start(&x);
+        self.x = x;
+        self.probe_values.copy_from_slice(&self.probe_scratch);
     }
 
     /// Start again at t = 0 from other initial conditions (the trim, if the scenario has
@@ -698,7 +703,8 @@ impl Simulation {
         use crate::scenario::MAX_STEPS;
         if !t_end.is_finite() {
             return Err(Error::Simulation(format!(
-                "run until: time {t_end} is not finite"
+                "run until: time {} is not finite",
+                crate::units::show(t_end)
             )));
         }
         let steps = self.scenario.integrator.steps_over(t_end - self.t);
@@ -900,16 +906,17 @@ impl Simulation {
         }
     }
 
-    /// The stop conditions' values at the current state; a condition that holds already
-    /// stops the run at once.
-    fn start_probes(&mut self) {
-        let (t, x) = (self.t, self.x.clone());
-        self.probe(t, &x, false);
-        self.probe_values.copy_from_slice(&self.probe_scratch);
-        if let Some(k) = self.probe_values.iter().position(|&g| g < 0.0) {
-            let reason = self.probes[k].reason();
-            let message = format!("{} at the start", self.describe(reason));
-            let _ = self.stop_now(reason, message);
+    /// The stop conditions' values at t = 0 and state `x`, into `probe_scratch`; a condition
+    /// that holds there is an error naming it: the run would stop before its first step and
+    /// could do nothing.
+    fn probe_start(&mut self, x: &[f64]) -> Result<()> {
+        self.probe(0.0, x, false);
+        match self.probe_scratch.iter().position(|&g| g < 0.0) {
+            None => Ok(()),
+            Some(k) => Err(Error::Simulation(format!(
+                "{} holds at the start, so the run could not take a step: change the initial conditions or the stop conditions",
+                self.describe(self.probes[k].reason())
+            ))),
         }
     }
 

@@ -57,33 +57,42 @@ impl Simulation {
         OBSERVATION.len() + self.observed.len()
     }
 
-    /// Append these channels (recorded channel names, in their recorded units) to the
-    /// observation, in place of any chosen before.
+    /// Append these channels (recorded channel names, in their recorded units) to the fixed
+    /// observation, replacing the ones chosen before (an empty list leaves the fixed part).
     ///
     /// # Errors
     /// A name that is not one of this simulation's channels; nothing changes then.
     pub fn set_observation(&mut self, channels: &[String]) -> Result<()> {
         let mut observed = Vec::with_capacity(channels.len());
         for name in channels {
-            let o = if let Some(i) = crate::channels::channel_index(name) {
-                Observed::Base(i)
-            } else if let Some(k) = self
-                .model
-                .vehicle
-                .signals()
-                .iter()
-                .position(|s| s.channel == *name)
-            {
-                Observed::Vehicle(k)
-            } else {
-                return Err(Error::Simulation(format!(
+            observed.push(self.find_channel(name).ok_or_else(|| {
+                Error::Simulation(format!(
                     "observation: '{name}' is not a channel of this simulation (see its channel names)"
-                )));
-            };
-            observed.push(o);
+                ))
+            })?);
         }
         self.observed = observed;
         Ok(())
+    }
+
+    /// Whether `name` is one of this simulation's channels (what a recording with every
+    /// channel records), recorded now or not.
+    #[must_use]
+    pub fn has_channel(&self, name: &str) -> bool {
+        self.find_channel(name).is_some()
+    }
+
+    fn find_channel(&self, name: &str) -> Option<Observed> {
+        crate::channels::channel_index(name)
+            .map(Observed::Base)
+            .or_else(|| {
+                self.model
+                    .vehicle
+                    .signals()
+                    .iter()
+                    .position(|s| s.channel == name)
+                    .map(Observed::Vehicle)
+            })
     }
 
     /// Write the observation of the current state into `out` (at least

@@ -1,8 +1,9 @@
 //! Snapshots: the whole state of a run as bytes, to continue it later (or elsewhere, in the
 //! same scenario) bit for bit.
 //!
-//! Layout (little-endian): the magic `ALOFTSNP`, the format version (u32), a fingerprint of
-//! the scenario (u64, FNV-1a of its definition less its names and its recording), then the
+//! Layout (little-endian): the magic `ALOFTSNP`, the format version (u32), the fingerprints
+//! of the scenario's parts that decide how a run goes on (u64 each, FNV-1a of the planet,
+//! the vehicle, the integrator, the output step, the events and the stop conditions), then the
 //! run: time, step count, next output and event, the pending-sample flag, the state vector,
 //! the vehicle's inputs, the external loads and wind, the stop conditions' last values, the
 //! stop (if any), and the adaptive integrator's carried state; last, an FNV-1a checksum (u64)
@@ -11,8 +12,8 @@
 //! describe no state a run of this scenario can be in (a value that is not finite, a time off
 //! the RK4 step grid, an index past the scenario's lists, an integrator's state it cannot
 //! have): such bytes were forged, or damaged where the checksum cannot see. The recording is
-//! not part of a snapshot: after a restore it starts empty and goes on from the restored
-//! time.
+//! not part of a snapshot: after a restore it starts again from the restored state, its first
+//! sample (as after `set_recording`).
 
 use std::fmt::Write as _;
 
@@ -23,7 +24,18 @@ use crate::sim::Fnv64;
 
 const MAGIC: &[u8; 8] = b"ALOFTSNP";
 /// The snapshot format's version.
-pub const VERSION: u32 = 2;
+pub const VERSION: u32 = 3;
+
+/// The parts of a scenario a snapshot holds a fingerprint of, in order: a snapshot restores
+/// into a simulation whose scenario has the same.
+pub const FINGERPRINTED: [&str; 6] = [
+    "planet",
+    "vehicle",
+    "integrator",
+    "output step",
+    "events",
+    "stop conditions",
+];
 
 /// Bytes appended one value at a time.
 #[derive(Default)]
@@ -279,35 +291,47 @@ impl Simulation {
         Ok(())
     }
 
-    /// A fingerprint of what a run of the scenario is: its whole definition, vehicle models
-    /// included, except what does not change the run (its id, name and description, and
-    /// what is recorded: `set_recording` changes that, and a [`super::Batch`] records
-    /// nothing). Those parts never change after construction, so computing it when first
-    /// needed gives the same value whenever that is.
-    fn fingerprint(&self) -> u64 {
-        *self.fingerprint.get_or_init(|| {
+    /// The fingerprints of what a run of the scenario is, one per part of its definition
+    /// that decides how a state goes on ([`FINGERPRINTED`], in order): the planet, the
+    /// vehicle (its models included), the integrator, the output step, the events and the
+    /// stop conditions. Not the parts that do not change a run from a given state: its id,
+    /// name and description, what is recorded (`set_recording` changes that, and a
+    /// [`super::Batch`] records nothing), how it starts (the initial conditions and the trim,
+    /// which the restored state replaces; `reset_to` changes them) and its duration (where
+    /// [`Simulation::run`] ends, not what happens before). Those parts never change after
+    /// construction, so computing them when first needed gives the same values whenever
+    /// that is.
+    fn fingerprints(&self) -> &[u64; FINGERPRINTED.len()] {
+        self.fingerprint.get_or_init(|| {
             // Every field named: a new one must be placed on one side or the other.
             let crate::scenario::Scenario {
                 id: _,
                 name: _,
                 description: _,
                 record: _,
+                initial: _,
+                trim: _,
+                duration: _,
                 planet,
                 vehicle,
-                initial,
                 integrator,
-                duration,
                 output_step,
-                trim,
                 events,
                 stop,
             } = &*self.scenario;
-            let mut h = Hasher(Fnv64::new());
-            let _ = write!(
-                h,
-                "{planet:?}{vehicle:?}{initial:?}{integrator:?}{duration:?}{output_step:?}{trim:?}{events:?}{stop:?}"
-            );
-            h.0.finish()
+            let hash = |part: &dyn std::fmt::Debug| {
+                let mut h = Hasher(Fnv64::new());
+                let _ = write!(h, "{part:?}");
+                h.0.finish()
+            };
+            [
+                hash(planet),
+                hash(vehicle),
+                hash(integrator),
+                hash(output_step),
+                hash(events),
+                hash(stop),
+            ]
         })
     }
 
@@ -318,7 +342,9 @@ impl Simulation {
         let mut w = Writer::default();
         w.0.extend_from_slice(MAGIC);
         w.u32(VERSION);
-        w.u64(self.fingerprint());
+        for &f in self.fingerprints() {
+            w.u64(f);
+        }
         w.f64(self.t);
         w.u64(self.steps);
         w.u64(self.next_output);
@@ -362,15 +388,19 @@ impl Simulation {
         w.0
     }
 
-    /// Continue from a [`Simulation::snapshot`] of a run of the same scenario: the state,
-    /// the inputs, the external loads, the stop and the integrator's state are those of the
-    /// snapshot; the recording starts empty and goes on from the restored time.
+    /// Continue from a [`Simulation::snapshot`] of a run of the same scenario (the same
+    /// [`FINGERPRINTED`] parts; its name, recording, initial conditions, trim and duration may
+    /// differ): the state, the inputs, the external loads, the stop and the integrator's state
+    /// are those of the snapshot; the recording starts again with the restored state as its
+    /// first sample (as after [`Simulation::set_recording`]). What the simulation started from
+    /// ([`Simulation::trim`], [`Simulation::initial_conditions`], where [`Simulation::reset`]
+    /// goes) stays its own.
     ///
     /// # Errors
     /// Bytes that are not an aloft snapshot, damaged or truncated ones (the checksum), another
     /// format version, or a snapshot of another scenario; the simulation is unchanged then.
     pub fn restore(&mut self, bytes: &[u8]) -> Result<()> {
-        if bytes.len() < MAGIC.len() + 4 + 8 + 8 || &bytes[..MAGIC.len()] != MAGIC {
+        if bytes.len() < MAGIC.len() + 4 + 8 * FINGERPRINTED.len() + 8 || &bytes[..MAGIC.len()] != MAGIC {
             return Err(Error::Simulation(
                 "snapshot: these bytes are not an aloft snapshot".into(),
             ));
@@ -388,10 +418,19 @@ impl Simulation {
             ));
         }
         let mut r = Reader { bytes: body, at: 12 };
-        if r.u64("the fingerprint")? != self.fingerprint() {
-            return Err(Error::Simulation(
-                "snapshot: it is of another scenario (the fingerprints differ)".into(),
-            ));
+        let mut differ = Vec::new();
+        for (&mine, part) in self.fingerprints().iter().zip(FINGERPRINTED) {
+            if r.u64("the fingerprints")? != mine {
+                differ.push(part);
+            }
+        }
+        if !differ.is_empty() {
+            return Err(Error::Simulation(format!(
+                "snapshot: it is of another scenario: not this simulation's {} (a snapshot \
+                 restores into a simulation with the same {})",
+                differ.join(" and "),
+                FINGERPRINTED.join(", ")
+            )));
         }
         // Read everything first, so that a failure changes nothing.
         let t = r.f64("the time")?;
@@ -485,6 +524,14 @@ impl Simulation {
         self.probe_values.copy_from_slice(&probes);
         self.stopped = stopped;
         self.recorder.clear();
+        // The restored state is the new history's first sample, as after `set_recording`
+        // (the output count stays the run's: the next output is the first after it). A
+        // recording that is on holds at least its first sample, and clearing keeps that
+        // memory, so this allocates nothing; a pending sample is recorded as it would be.
+        if self.recorder.is_on() && !self.pending_sample {
+            let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
+            let _ = self.recorder.push(&o, &self.model.vehicle);
+        }
         Ok(())
     }
 }

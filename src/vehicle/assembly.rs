@@ -376,7 +376,7 @@ pub fn value_in(v: &Value, to: &str) -> std::result::Result<f64, String> {
     if x.is_finite() {
         Ok(x)
     } else {
-        Err(format!("{x} is not finite"))
+        Err(format!("{} is not finite", crate::units::show(x)))
     }
 }
 
@@ -1086,7 +1086,11 @@ impl Vehicle {
             ));
         };
         if !value.is_finite() {
-            return Err(format!("input {}: {value} is not finite", def.name));
+            return Err(format!(
+                "input {}: {} is not finite",
+                def.name,
+                crate::units::show(value)
+            ));
         }
         if self.input_values[index] != value {
             self.input_values[index] = value;

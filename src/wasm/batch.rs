@@ -4,7 +4,7 @@
 use js_sys::{Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
-use super::convert::{copy_into, float64_array, number_arg, string_list, to_js, uint8_array};
+use super::convert::{float64_array, number_arg, string_list, to_js, uint8_array};
 use super::drive::stop_view;
 use super::js_error;
 use super::simulation::{case_from_js, scenario_from_js};
@@ -32,16 +32,16 @@ impl JsBatch {
         }
     }
 
-    /// `Ok` when a JS array of `len` values is exactly the controls' length.
-    fn check_controls_len(&self, what: &str, len: u32) -> Result<(), JsError> {
-        if len as usize == self.controls.len() {
+    /// `Ok` when a JS array of `len` values is exactly the length of `per` values for each
+    /// simulation.
+    fn check_len(&self, what: &str, per: usize, len: u32) -> Result<(), JsError> {
+        let want = self.inner.len() * per;
+        if len as usize == want {
             return Ok(());
         }
         Err(JsError::new(&format!(
-            "{what}: expected {} values ({} simulations × {}), got {len}",
-            self.controls.len(),
+            "{what}: expected {want} values ({} simulations × {per}), got {len}",
             self.inner.len(),
-            self.inner.control_len()
         )))
     }
 
@@ -100,6 +100,13 @@ impl JsBatch {
         self.inner.len()
     }
 
+    /// The scenario's duration, s. `step()` does not stop there (as `Simulation.step()`
+    /// does not): an episode that should end at it compares `time(i)` with it.
+    #[wasm_bindgen(getter)]
+    pub fn duration(&self) -> f64 {
+        self.inner.sim(0).scenario().duration
+    }
+
     /// The names of one simulation's controls, in order.
     #[wasm_bindgen(js_name = controlNames)]
     pub fn control_names(&self) -> Vec<String> {
@@ -112,7 +119,8 @@ impl JsBatch {
         self.inner.sim(0).observation_names()
     }
 
-    /// Append these channels to every simulation's observation.
+    /// Append these channels to every simulation's fixed observation, replacing the ones
+    /// chosen before.
     #[wasm_bindgen(js_name = setObservation)]
     pub fn set_observation(
         &mut self,
@@ -135,7 +143,7 @@ impl JsBatch {
     ) -> Result<(), JsError> {
         let out: Float64Array = float64_array(&out, "controls: out")?;
         // Exactly the length setControls takes (a longer array would be left half written).
-        self.check_controls_len("controls", out.length())?;
+        self.check_len("controls", self.inner.control_len(), out.length())?;
         self.inner.controls(&mut self.controls).map_err(js_error)?;
         out.copy_from(&self.controls);
         Ok(())
@@ -150,25 +158,28 @@ impl JsBatch {
         #[wasm_bindgen(unchecked_param_type = "Float64Array")] controls: JsValue,
     ) -> Result<(), JsError> {
         let controls: Float64Array = float64_array(&controls, "setControls: controls")?;
-        self.check_controls_len("setControls", controls.length())?;
+        self.check_len("setControls", self.inner.control_len(), controls.length())?;
         controls.copy_to(&mut self.controls);
         self.inner.set_controls(&self.controls).map_err(js_error)
     }
 
-    /// Advance every running simulation by one step; returns how many still run.
+    /// Advance every running simulation by one step; returns how many still run (a
+    /// simulation stops on its stop conditions or a failure, not at the duration).
     pub fn step(&mut self) -> usize {
         self.inner.step()
     }
 
-    /// Write every simulation's observation into a Float64Array of
+    /// Write every simulation's observation into a Float64Array of exactly
     /// `length × observationNames().length`.
     pub fn observe(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Float64Array")] out: JsValue,
     ) -> Result<(), JsError> {
         let out: Float64Array = float64_array(&out, "observe: out")?;
+        self.check_len("observe", self.inner.observation_len(), out.length())?;
         self.inner.observe(&mut self.obs).map_err(js_error)?;
-        copy_into(&out, &self.obs, "observe")
+        out.copy_from(&self.obs);
+        Ok(())
     }
 
     /// Write 1 for each stopped simulation, 0 for each running one, into a Uint8Array of

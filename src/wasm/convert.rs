@@ -122,9 +122,12 @@ fn to_json_at(v: &JsValue, path: &str, depth: usize) -> Result<Value, Error> {
         return Ok(Value::Bool(b));
     }
     if let Some(x) = v.as_f64() {
-        return Number::from_f64(x)
-            .map(Value::Number)
-            .ok_or_else(|| Error::scenario(here(), format!("number is not finite ({x})")));
+        return Number::from_f64(x).map(Value::Number).ok_or_else(|| {
+            Error::scenario(
+                here(),
+                format!("number is not finite ({})", crate::units::show(x)),
+            )
+        });
     }
     if let Some(s) = v.as_string() {
         return Ok(Value::String(s));
@@ -327,12 +330,23 @@ pub fn number_arg(v: &JsValue, what: &str) -> Result<f64, JsError> {
 }
 
 /// What kind of JS value `v` is, for messages.
+/// What a JS value is, for a message: `null`, its `typeof`, or for an object its
+/// constructor's name (`Float32Array`, `Array`), read without calling into anything that
+/// could throw past wasm (`Reflect.get` is caught).
 fn kind(v: &JsValue) -> String {
     if v.is_null() {
-        "null".to_string()
-    } else {
-        v.js_typeof().as_string().unwrap_or_default()
+        return "null".to_string();
     }
+    let typeof_ = v.js_typeof().as_string().unwrap_or_default();
+    if typeof_ != "object" {
+        return typeof_;
+    }
+    js_sys::Reflect::get(v, &JsValue::from_str("constructor"))
+        .ok()
+        .and_then(|c| c.dyn_into::<js_sys::Function>().ok())
+        .and_then(|f| f.name().as_string())
+        .filter(|n| !n.is_empty())
+        .unwrap_or(typeof_)
 }
 
 /// A `Float64Array` argument, checked (a plain array or anything else is an `Error` naming

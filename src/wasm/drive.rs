@@ -60,7 +60,8 @@ impl JsSimulation {
         self.inner.observation_names()
     }
 
-    /// Append these channels (recorded channel names, in their units) to the observation.
+    /// Append these channels (recorded channel names, in their units) to the fixed
+    /// observation, replacing the ones chosen before.
     #[wasm_bindgen(js_name = setObservation)]
     pub fn set_observation(
         &mut self,
@@ -160,8 +161,12 @@ impl JsSimulation {
         Uint8Array::from(self.inner.snapshot().as_slice())
     }
 
-    /// Continue from a `snapshot` of the same scenario. Damaged bytes, another format
-    /// version or another scenario are refused, and nothing changes.
+    /// Continue from a `snapshot` of the same scenario: the same planet, vehicle, integrator,
+    /// output step, events and stop conditions (name, recording, initial conditions, trim and
+    /// duration may differ). The recording starts again with the restored state as its first
+    /// sample; `trimResult`, `reset()` and the initial conditions stay this simulation's own.
+    /// Damaged bytes, another format version or another scenario (the message names the
+    /// parts that differ) are refused, and nothing changes.
     pub fn restore(
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "Uint8Array")] bytes: JsValue,

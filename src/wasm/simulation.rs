@@ -248,7 +248,9 @@ impl JsSimulation {
     }
 
     /// Advance to time `t` (s), or until the run stops; errors as `step`, and a `t` before
-    /// the current time throws (nothing changes).
+    /// the current time throws (nothing changes). With RK4 the run ends on the first step
+    /// time at or after `t` (within 1e-9 of a step): `runUntil(0.024)` at a 0.01 s step ends
+    /// at 0.03; with Dormand-Prince exactly at `t`.
     #[wasm_bindgen(js_name = runUntil)]
     pub fn run_until(
         &mut self,
@@ -315,8 +317,9 @@ impl JsSimulation {
         self.inner.set_input(&name, value).map_err(js_error)
     }
 
-    /// What the trim found at construction (iterations, largest zeroed residual, all six
-    /// residuals in SI, the trimmed values), or `undefined` for a scenario without `trim`.
+    /// What the trim found at the start (construction, or the last `resetTo`: iterations,
+    /// largest zeroed residual, all six residuals in SI, the trimmed values), or `undefined`
+    /// for a scenario without `trim`. A `restore` does not change it.
     #[wasm_bindgen(getter, js_name = trimResult, unchecked_return_type = "TrimResult | undefined")]
     pub fn trim_result(&self) -> Result<JsValue, JsError> {
         match self.inner.trim() {
@@ -396,7 +399,15 @@ impl JsSimulation {
             .recorder()
             .channel(&name)
             .map(Float64Array::from)
-            .ok_or_else(|| JsError::new(&format!("unknown channel '{name}' (see channelNames())")))
+            .ok_or_else(|| {
+                JsError::new(&if self.inner.has_channel(&name) {
+                    format!(
+                        "channel '{name}' is not recorded (the recording is off or leaves it out: see channelNames(), setRecording())"
+                    )
+                } else {
+                    format!("unknown channel '{name}' (see channelNames())")
+                })
+            })
     }
 
     /// The time histories as CSV with NASA's header format.

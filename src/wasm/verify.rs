@@ -55,7 +55,9 @@ pub fn tool_from_file_name(
 
 /// Run check-case `id` and compare it with NASA's files, passed as text (`toolFiles`: the
 /// tools' CSVs; `modelFiles`: the DAVE-ML files the case names, see `caseModelFiles`).
-/// Without tool files the case still runs and reports `no-data`. Throws on an unknown case,
+/// Without tool files the case still runs: a case that pins its NASA files (see
+/// `caseScenario(id).verification.files`) reports `incomplete` (its listed files are
+/// missing), one that pins none (03, 08, 16) `no-data`. Throws on an unknown case,
 /// a missing model file or an unreadable file, naming the file and line.
 #[wasm_bindgen(js_name = verifyCase, unchecked_return_type = "CaseReport")]
 pub fn verify_case(

@@ -118,7 +118,7 @@ test("bad input throws an Error naming what is wrong", () => {
   assert.throws(bad((s) => delete s.initial.altitude), { message: "scenario: initial.altitude: required field is missing" });
   assert.throws(bad((s) => (s.initial.altitude = NaN)), { message: "scenario: initial.altitude: number is not finite (NaN)" });
   assert.throws(bad((s) => (s.vehicle.mass = "1 stone")), /vehicle\.mass: unknown unit 'stone' for a mass/);
-  assert.throws(bad((s) => (s.initial.velocity_ned[2] = Infinity)), /initial\.velocity_ned\[2\]: number is not finite/);
+  assert.throws(bad((s) => (s.initial.velocity_ned[2] = Infinity)), /initial\.velocity_ned\[2\]: number is not finite \(Infinity\)/);
   assert.throws(() => new Simulation(42), /expected an object/);
   // A verification section verifying would refuse is refused here too.
   assert.throws(bad((s) => (s.verification = { foo: 1 })), { message: "scenario: verification.folder: required field is missing" });
@@ -127,6 +127,7 @@ test("bad input throws an Error naming what is wrong", () => {
   assert.throws(() => sim.step(-1), /whole number of steps/);
   assert.throws(() => sim.step(1.5), /whole number of steps/);
   assert.throws(() => sim.runUntil(NaN), { message: "simulation: run until: time NaN is not finite" });
+  assert.throws(() => sim.runUntil(Infinity), { message: "simulation: run until: time Infinity is not finite" });
   assert.throws(() => sim.step(1e30), { message: "step: n = 1e30 is more than the 1e9 steps a call may take" });
   assert.throws(() => sim.runUntil(1e300), /steps from 0 s, more than the 1e9 a call may take/);
   assert.equal(sim.time, 0, "failed calls change nothing");
@@ -260,6 +261,10 @@ test("verification from JS gives the same report and numbers as the native `alof
     if (!has) assert.equal(c.status, "no-data", `case ${c.id}`);
     else if (!caseModelFiles(c.id).some((r) => r.includes("F16_"))) assert.equal(c.status, "pass", `case ${c.id}`);
   }
+  // Without its files a case that pins them is incomplete (they are missing), one that pins
+  // none has no data.
+  assert.equal(verifyCase("09", {}, caseModels(dir, "09")).status, "incomplete");
+  assert.equal(verifyCase("03", {}, caseModels(dir, "03")).status, "no-data");
 });
 
 test("arguments of the wrong type throw a clear Error and leave the module usable", () => {
@@ -363,6 +368,7 @@ test("the F-16: trim at construction, inputs by name, events, and the recorded c
   const t = sim.time;
   assert.throws(() => sim.setInput("throttle", 1), /no input 'throttle' \(its inputs: .*pilotControl_throttle/);
   assert.throws(() => sim.setInput("pilotControl_throttle", NaN), /not finite/);
+  assert.throws(() => sim.setInput("pilotControl_throttle", -Infinity), /-Infinity is not finite/);
   assert.throws(() => sim.setInput("pilotControl_throttle", "1"), /must be a number/);
   assert.throws(() => sim.getInput("nope"), /unknown input 'nope'/);
   assert.equal(sim.getInput("pilotControl_throttle"), 0.5);

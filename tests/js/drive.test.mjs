@@ -55,7 +55,8 @@ test("observe writes the documented layout into a Float64Array", () => {
   assert.equal(longer[names.length + 1], sim.state().channels.altitudeMsl_ft);
   assert.equal(longer[names.length + 2], -1, "nothing written past the observation");
   assert.throws(() => sim.observe(new Float64Array(3)), /holds 3 values, 20 are needed/);
-  assert.throws(() => sim.observe([0, 0]), /observe: out must be a Float64Array, got object/);
+  assert.throws(() => sim.observe([0, 0]), /observe: out must be a Float64Array, got Array/);
+  assert.throws(() => sim.observe(new Float32Array(18)), /observe: out must be a Float64Array, got Float32Array/);
   assert.throws(() => sim.setObservation(["nope"]), /'nope' is not a channel/);
   sim.free();
 });
@@ -207,6 +208,7 @@ test("a batch steps its simulations as if each were alone", () => {
   const files = caseModels(dataDir(), "01");
   const batch = Batch.fromCase("01", files, 8);
   assert.equal(batch.length, 8);
+  assert.equal(batch.duration, 30, "the scenario's duration (step() goes past it, as Simulation.step() does)");
   const c = batch.controlNames().length;
   assert.deepEqual(batch.controlNames(), ["force_x_n", "force_y_n", "force_z_n", "moment_l_n_m", "moment_m_n_m", "moment_n_n_m"]);
   const controls = new Float64Array(8 * c);
@@ -224,6 +226,9 @@ test("a batch steps its simulations as if each were alone", () => {
   const o = batch.observationNames().length;
   const obs = new Float64Array(8 * o);
   batch.observe(obs);
+  // Exactly the length, as every batch buffer (a longer one would be partly stale).
+  assert.throws(() => batch.observe(new Float64Array(8 * o + 5)), new RegExp(`observe: expected ${8 * o} values \\(8 simulations × ${o}\\), got ${8 * o + 5}`));
+  assert.throws(() => batch.observe(new Float64Array(8 * o - 1)), /observe: expected/);
   for (const i of [0, 5]) {
     const alone = Simulation.fromCase("01", files);
     alone.setRecording("off");

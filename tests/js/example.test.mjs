@@ -99,4 +99,11 @@ test("the worker_threads example splits a batch across threads with results bit-
   assert.match(r.stdout, /^1 thread: +40 F-16s for 1 s in [\d.]+ s, \d+ vehicle-steps\/s$/m);
   assert.match(r.stdout, /^2 threads: +40 F-16s for 1 s in [\d.]+ s of stepping/m);
   assert.match(r.stdout, /speed-up [\d.]+x on \d+ cores; final states bit-identical to the 1-thread run/);
+  // More workers than vehicles: one vehicle each, not an empty batch.
+  const few = spawnSync("node", ["examples/node/batch_workers.mjs", "--vehicles", "1", "--seconds", "0.1", "--workers", "3"], { cwd: root, encoding: "utf8" });
+  assert.equal(few.status, 0, few.stderr + few.stdout);
+  assert.match(few.stdout, /^1 thread: +1 F-16s for 0.1 s in [\d.]+ s of stepping/m);
+  const none = spawnSync("node", ["examples/node/batch_workers.mjs", "--workers", "0"], { cwd: root, encoding: "utf8" });
+  assert.equal(none.status, 2);
+  assert.match(none.stderr, /--workers must be a whole number of workers, at least 1, got '0'/);
 });

@@ -34,6 +34,10 @@ test("npm pack, install into an empty folder, import from ESM, fly case 01", () 
     const tarball = path.join(work, packed[0].filename);
     const files = packed[0].files.map((f) => f.path).sort();
     assert.deepEqual(files, ["LICENSE", "README.md", "aloft.d.ts", "aloft.js", "aloft_bg.wasm", "index.d.ts", "index.js", "package.json"]);
+    // The Node it needs is declared where npm reads it, as the workspace declares it.
+    const engines = (p) => JSON.parse(readFileSync(path.join(p, "package.json"), "utf8")).engines;
+    assert.deepEqual(engines(path.join(root, "pkg")), { node: ">=20.10" });
+    assert.deepEqual(engines(path.join(root, "pkg")), engines(root));
 
     const app = path.join(work, "app");
     execFileSync("mkdir", ["-p", app]);
