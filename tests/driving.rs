@@ -496,6 +496,17 @@ fn every_snapshot_of_a_run_restores_and_sealed_nonsense_does_not() {
             }),
             "is not one a run has at its time",
         );
+        // One behind is RK4's alone (after set_recording at a step that rounds below its
+        // output time): Dormand–Prince, restored so, would record that output twice.
+        if label == "dopri5" {
+            refuse(
+                &mut c,
+                &resealed(mid, |b| {
+                    b[output_at..output_at + 8].copy_from_slice(&(count - 1).to_le_bytes())
+                }),
+                "is not one a run has at its time",
+            );
+        }
         refuse(
             &mut c,
             &resealed(mid, |b| put_f64(b, state_at + 8, f64::INFINITY)),

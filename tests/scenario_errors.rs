@@ -116,6 +116,10 @@ fn unphysical_values_are_rejected() {
         e,
         "scenario: duration: 30.005 s is not a whole multiple of the RK4 step 0.01 s"
     );
+    // Near a whole number of steps, but further than run() would round (it would end a step
+    // late).
+    let e = error_of(|v| v["duration"] = "1000.0000005 s".into());
+    assert!(e.contains("is not a whole multiple of the RK4 step"), "{e}");
     let e = error_of(|v| v["duration"] = "0 s".into());
     assert_eq!(e, "scenario: duration: must be positive, got 0");
     let e = error_of(|v| v["planet"] = "mars".into());
@@ -714,4 +718,80 @@ fn there_is_no_air_below_minus_5_km() {
         "the last sample is at the crossing: {h}"
     );
     assert_eq!(*sim.recorder().time().last().unwrap(), stop.time);
+}
+
+/// The error of reading case 9 with NASA's cannonball_aero.dml edited by `edit` as its
+/// aerodynamics.
+fn edited_aero_error(edit: impl Fn(&str) -> String) -> String {
+    let nasa = std::fs::read_to_string(support::nesc_dir().join("All_models/cannonball_aero.dml")).unwrap();
+    let edited = edit(&nasa);
+    assert_ne!(edited, nasa, "the edit changed the file");
+    let nasa_files = support::models();
+    let files = move |r: &str| {
+        if r == "edited_aero.dml" {
+            Ok(edited.clone())
+        } else {
+            aloft::scenario::Files::read(&nasa_files, r)
+        }
+    };
+    let mut v = base();
+    v["vehicle"]["models"][1]["dml"] = "edited_aero.dml".into();
+    match Scenario::from_value(&v, &files) {
+        Ok(_) => panic!("the edited model was accepted"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn dave_ml_vehicles_that_would_fly_a_wrong_load_are_refused() {
+    let first_var = "  <variableDef name=\"referenceWingArea\"";
+    let before_first = |extra: &'static str| {
+        move |text: &str| text.replacen(first_var, &format!("  {extra}\n{first_var}"), 1)
+    };
+    // A standard quantity twice in one model (the earlier under its other name): an error
+    // naming both, not an index out of bounds.
+    let e = edited_aero_error(before_first(
+        "<variableDef name=\"referenceArea\" varID=\"S2\" units=\"ft2\" initialValue=\"1\"><isOutput/></variableDef>",
+    ));
+    assert!(
+        e.contains("output SWING (referenceWingArea, line")
+            && e.contains("is also given by S2 (referenceArea, line"),
+        "{e}"
+    );
+    // A body X coefficient beside the drag: the force would be counted twice.
+    let e = edited_aero_error(before_first(
+        "<variableDef name=\"aeroBodyForceCoefficient_X\" varID=\"CX\" units=\"nd\" initialValue=\"-0.1\"><isOutput/></variableDef>",
+    ));
+    assert!(
+        e.contains(
+            "the aerodynamic force along body X is given twice, by CX (aeroBodyForceCoefficient_X, line"
+        ) && e.contains("and by CL (totalCoefficientOfLift, line"),
+        "{e}"
+    );
+    // The drag not marked as an output, and nothing else giving it: it would be zero.
+    let e = edited_aero_error(|text| {
+        text.replacen(
+            "<description> Coefficient of Drag </description>\n    <isOutput/>",
+            "<description> Coefficient of Drag </description>",
+            1,
+        )
+    });
+    assert!(
+        e.contains("variable CD (totalCoefficientOfDrag, line 87) has the standard name of a quantity aloft reads, and no model gives"),
+        "{e}"
+    );
+    // A check case of the file's own that the model fails.
+    let e = edited_aero_error(|text| {
+        text.replacen(
+            "</DAVEfunc>",
+            "<checkData><staticShot name=\"wrong\"><checkInputs/><checkOutputs><signal><varID>CD</varID>\
+             <signalValue>0.2</signalValue><tol>1e-6</tol></signal></checkOutputs></staticShot></checkData>\n</DAVEfunc>",
+            1,
+        )
+    });
+    assert!(
+        e.contains("edited_aero.dml: line")
+            && e.contains("staticShot 'wrong' fails (output CD: got 0.1, expected 0.2"),
+        "{e}"
+    );
 }

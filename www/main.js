@@ -663,28 +663,43 @@ function fromHash() {
   return { id, edited: null, problem: null };
 }
 
+/** Counts the links followed (and cases picked): a link's notice is for the latest only. */
+let linkGeneration = 0;
+
 /**
  * Show what a link asks for. One the page cannot follow (an unknown case, a scenario it cannot
  * read or run) shows the case as defined, or keeps the one on screen, says why above it, and
- * leaves the link in the address bar as it was.
+ * leaves the link in the address bar as it was. A link followed, or a case picked, while this
+ * one loads makes this one give way: it says nothing and leaves the address bar alone.
  */
 async function showLink(target) {
+  const mine = ++linkGeneration;
   const link = location.hash;
   let problem = target.problem;
-  if (target.id === null && shown) {
-    select.value = shown.id;
-    showNotice(`${problem} Still showing case ${shown.id}.`);
-    return;
+  if (target.id === null) {
+    // Whatever is loading first: "still showing" is said of what ends up on screen.
+    if (showing) await showing.catch(() => {});
+    if (mine !== linkGeneration) return;
+    if (shown) {
+      select.value = shown.id;
+      showNotice(`${problem} Still showing case ${shown.id}.`);
+      history.replaceState(null, "", link);
+      return;
+    }
   }
   const id = target.id ?? "01";
-  if (!problem && id === shown?.id && sameScenario(target.edited, shown?.edited)) return;
+  if (!problem && !showing && id === shown?.id && sameScenario(target.edited, shown?.edited)) return;
   select.value = id;
+  let done;
   try {
-    await show(id, target.edited);
+    done = await show(id, target.edited);
   } catch (e) {
+    if (mine !== linkGeneration) return;
     problem = `The scenario in this link could not be run: ${e.message ?? e}.`;
-    await show(id);
+    done = await show(id);
   }
+  // Given way to a newer show, or the case itself failed (its error is on screen).
+  if (mine !== linkGeneration || done !== true) return;
   if (problem) {
     showNotice(`${problem} Showing case ${id} as defined instead.`);
     history.replaceState(null, "", link);
@@ -1045,6 +1060,7 @@ async function main() {
   $("#edit-open").disabled = false;
   select.addEventListener("change", () => {
     uploads = {};
+    linkGeneration++; // a link still loading gives way to the case picked
     show(select.value);
   });
   window.addEventListener("hashchange", () => {

@@ -238,6 +238,20 @@ pub(crate) fn elements<'a, 'input>(n: Node<'a, 'input>) -> impl Iterator<Item = 
     n.children().filter(Node::is_element)
 }
 
+/// The text of a token element (`<ci>`, `<csymbol>`): its text nodes joined, comments
+/// dropped; an element inside is an error (its text would be lost).
+fn text_of(ctx: &Ctx, n: Node) -> Result<String> {
+    let mut text = String::new();
+    for c in n.children() {
+        if c.is_text() {
+            text.push_str(c.text().unwrap_or(""));
+        } else if !c.is_comment() {
+            return Err(ctx.err(c, format!("<{}> holds text only", n.tag_name().name())));
+        }
+    }
+    Ok(text)
+}
+
 /// Compile the content of a `<math>` element.
 pub(crate) fn compile_math(ctx: &Ctx, math: Node) -> Result<Expr> {
     let mut kids = elements(math);
@@ -257,7 +271,8 @@ fn compile(ctx: &Ctx, n: Node, depth: usize) -> Result<Expr> {
     match n.tag_name().name() {
         "apply" => compile_apply(ctx, n, depth),
         "ci" => {
-            let id = n.text().unwrap_or("").trim();
+            let id = text_of(ctx, n)?;
+            let id = id.trim();
             ctx.var(id)
                 .map(Expr::Var)
                 .ok_or_else(|| ctx.err(n, format!("<ci>{id}</ci> names no variableDef of this file")))
@@ -315,12 +330,25 @@ fn compile_cn(ctx: &Ctx, n: Node) -> Result<f64> {
             format!("unsupported <cn base=\"{base}\"> (numbers in base 10 only)"),
         ));
     }
-    // Text around <sep/> for e-notation (mantissa, exponent) and rational (numerator, denominator).
-    let parts: Vec<String> = n
-        .children()
-        .filter(|c| c.is_text())
-        .map(|c| c.text().unwrap_or("").trim().to_string())
-        .collect();
+    // Text around <sep/> for e-notation (mantissa, exponent) and rational (numerator,
+    // denominator); nothing else but comments may be in a number.
+    let mut parts = vec![String::new()];
+    for c in n.children() {
+        if c.is_text() {
+            parts
+                .last_mut()
+                .expect("one part")
+                .push_str(c.text().unwrap_or(""));
+        } else if c.is_element() && c.tag_name().name() == "sep" {
+            parts.push(String::new());
+        } else if !c.is_comment() {
+            return Err(ctx.err(
+                c,
+                "<cn> holds a number (and <sep/> in e-notation or rational), nothing else",
+            ));
+        }
+    }
+    let parts: Vec<String> = parts.iter().map(|p| p.trim().to_string()).collect();
     let num = |s: &str| -> Result<f64> {
         s.parse::<f64>()
             .ok()
@@ -328,7 +356,11 @@ fn compile_cn(ctx: &Ctx, n: Node) -> Result<f64> {
             .ok_or_else(|| ctx.err(n, format!("<cn>{s}</cn> is not a finite number")))
     };
     match (kind, parts.as_slice()) {
-        ("real" | "integer" | "double", [one]) => num(one),
+        ("real" | "double", [one]) => num(one),
+        ("integer", [one]) => one
+            .parse::<i64>()
+            .map(|i| i as f64)
+            .map_err(|_| ctx.err(n, format!("<cn type=\"integer\">{one}</cn> is not an integer"))),
         // m × 10^e as the decimal number it is, rounded once, the same on every platform
         // (a product with 10^e would round twice, through the platform's pow).
         ("e-notation", [m, e]) => {
@@ -341,7 +373,12 @@ fn compile_cn(ctx: &Ctx, n: Node) -> Result<f64> {
             })?;
             num(&format!("{m}e{e}"))
         }
-        ("rational", [a, b]) => Ok(num(a)? / num(b)?),
+        ("rational", [a, b]) => Some(num(a)? / num(b)?).filter(|x| x.is_finite()).ok_or_else(|| {
+            ctx.err(
+                n,
+                format!("<cn type=\"rational\">{a}<sep/>{b}</cn> is not a finite number"),
+            )
+        }),
         _ => Err(ctx.err(
             n,
             format!("unsupported <cn type=\"{kind}\"> (or a malformed number)"),
@@ -369,8 +406,10 @@ fn compile_apply(ctx: &Ctx, n: Node, depth: usize) -> Result<Expr> {
     let mut name = op.tag_name().name().to_string();
     if name == "csymbol" {
         let url = op.attribute("definitionURL").unwrap_or("");
-        let text = op.text().unwrap_or("").trim();
-        name = if url.ends_with("#atan2") || text == "atan2" {
+        let text = text_of(ctx, op)?;
+        let text = text.trim();
+        // The definitionURL says what a csymbol is; without one, its text.
+        name = if url.ends_with("#atan2") || (url.is_empty() && text == "atan2") {
             "atan2".to_string()
         } else {
             return Err(ctx.err(

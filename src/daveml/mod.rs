@@ -198,18 +198,34 @@ fn name<'a>(n: Node<'a, '_>) -> &'a str {
     n.tag_name().name()
 }
 
-/// A comma- or whitespace-separated list of numbers (XML comments between them allowed).
+/// A comma- or whitespace-separated list of numbers (XML comments between them allowed). An
+/// element or processing instruction among them, or two commas with no number between, is
+/// an error: either would silently drop or shift a value.
 fn numbers(ctx: &Ctx, n: Node) -> Result<Vec<f64>> {
+    let mut text = String::new();
+    for c in n.children() {
+        if c.is_text() {
+            text.push_str(c.text().unwrap_or(""));
+        } else if c.is_comment() {
+            text.push(' ');
+        } else {
+            return Err(ctx.err(
+                c,
+                format!(
+                    "<{}> holds only numbers (separated by commas or whitespace), not {}",
+                    name(n),
+                    describe(c)
+                ),
+            ));
+        }
+    }
     let mut out = Vec::new();
-    for t in n.children().filter(Node::is_text) {
-        for tok in t
-            .text()
-            .unwrap_or("")
-            .split(|c: char| c == ',' || c.is_whitespace())
-        {
-            if tok.is_empty() {
-                continue;
-            }
+    // A comma ends a field that must hold a number; whitespace separates numbers too.
+    let fields: Vec<&str> = text.split(',').collect();
+    for (k, field) in fields.iter().enumerate() {
+        let mut any = false;
+        for tok in field.split_whitespace() {
+            any = true;
             let x: f64 = tok
                 .parse()
                 .ok()
@@ -217,18 +233,74 @@ fn numbers(ctx: &Ctx, n: Node) -> Result<Vec<f64>> {
                 .ok_or_else(|| ctx.err(n, format!("'{tok}' in <{}> is not a finite number", name(n))))?;
             out.push(x);
         }
+        // The last field may be empty (a list that ends with a comma, or empty).
+        if !any && k + 1 < fields.len() {
+            return Err(ctx.err(
+                n,
+                format!(
+                    "<{}> has a comma with no number before it (value {})",
+                    name(n),
+                    out.len() + 1
+                ),
+            ));
+        }
     }
     Ok(out)
 }
 
+/// What a node is, for messages.
+fn describe(n: Node) -> String {
+    if n.is_element() {
+        format!("an element <{}>", name(n))
+    } else if n.is_pi() {
+        "a processing instruction".to_string()
+    } else {
+        "text".to_string()
+    }
+}
+
+/// The one child element `tag` of `n`, if any; a second one is an error (which would win is
+/// not written anywhere).
+fn only<'a, 'i>(ctx: &Ctx, n: Node<'a, 'i>, tag: &str) -> Result<Option<Node<'a, 'i>>> {
+    let mut found = elements(n).filter(|c| name(*c) == tag);
+    let first = found.next();
+    if let Some(second) = found.next() {
+        return Err(ctx.err(
+            second,
+            format!("a second <{tag}> in <{}> (it takes one)", name(n)),
+        ));
+    }
+    Ok(first)
+}
+
+/// Refuse an attribute of `n` that is not in `allowed` (a misspelt `extrapolate` or
+/// `maxValue` would otherwise be ignored, and mean its default); attributes in another
+/// namespace are left to their owners.
+fn known_attributes(ctx: &Ctx, n: Node, allowed: &[&str]) -> Result<()> {
+    match n
+        .attributes()
+        .find(|a| a.namespace().is_none() && !allowed.contains(&a.name()))
+    {
+        Some(a) => Err(ctx.err(
+            n,
+            format!(
+                "unsupported attribute {}=\"{}\" on <{}> (it takes {})",
+                a.name(),
+                a.value(),
+                name(n),
+                allowed.join(", ")
+            ),
+        )),
+        None => Ok(()),
+    }
+}
+
 fn number_attr(ctx: &Ctx, n: Node, attr: &str) -> Result<Option<f64>> {
     n.attribute(attr)
-        .map(|s| {
-            s.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| !x.is_nan())
-                .ok_or_else(|| ctx.err(n, format!("{attr}=\"{s}\" is not a number")))
+        .map(|s| match s.trim().parse::<f64>() {
+            Ok(x) if x.is_finite() => Ok(x),
+            Ok(_) => Err(ctx.err(n, format!("{attr}=\"{s}\" is not finite"))),
+            Err(_) => Err(ctx.err(n, format!("{attr}=\"{s}\" is not a number"))),
         })
         .transpose()
 }
@@ -282,7 +354,8 @@ impl Model {
         }
         let mut header = None;
         let mut var_nodes = Vec::new();
-        let mut breakpoints: HashMap<String, Vec<f64>> = HashMap::new();
+        // Each breakpoint set with its units as written.
+        let mut breakpoints: HashMap<String, (Vec<f64>, String)> = HashMap::new();
         let mut gridded: HashMap<String, Node> = HashMap::new();
         let mut functions = Vec::new();
         let mut check = Vec::new();
@@ -291,17 +364,24 @@ impl Model {
                 "fileHeader" => header = n.attribute("name").map(str::to_string),
                 "variableDef" => var_nodes.push(n),
                 "breakpointDef" => {
+                    known_attributes(&ctx, n, &["name", "bpID", "units"])?;
                     let id = required(&ctx, n, "bpID")?;
-                    let vals = elements(n)
-                        .find(|c| name(*c) == "bpVals")
+                    for c in elements(n) {
+                        if name(c) != "bpVals" && !is_metadata(c) {
+                            return Err(ctx.err(c, format!("unsupported element <{}> in breakpointDef {id}", name(c))));
+                        }
+                    }
+                    let vals = only(&ctx, n, "bpVals")?
                         .ok_or_else(|| ctx.err(n, format!("breakpointDef {id} has no <bpVals>")))?;
                     let bp = numbers(&ctx, vals)?;
                     check_breakpoints(&ctx, vals, id, &bp)?;
-                    if breakpoints.insert(id.to_string(), bp).is_some() {
+                    let units = n.attribute("units").unwrap_or("").trim().to_string();
+                    if breakpoints.insert(id.to_string(), (bp, units)).is_some() {
                         return Err(ctx.err(n, format!("breakpointDef {id} is defined twice")));
                     }
                 }
                 "griddedTableDef" => {
+                    known_attributes(&ctx, n, &["name", "gtID", "units"])?;
                     let id = required(&ctx, n, "gtID")?;
                     if gridded.insert(id.to_string(), n).is_some() {
                         return Err(ctx.err(n, format!("griddedTableDef {id} is defined twice")));
@@ -318,6 +398,22 @@ impl Model {
         // Variables first (expressions and tables refer to them by index).
         let mut vars = Vec::new();
         for n in &var_nodes {
+            known_attributes(
+                &ctx,
+                *n,
+                &[
+                    "name",
+                    "varID",
+                    "units",
+                    "axisSystem",
+                    "sign",
+                    "alias",
+                    "symbol",
+                    "initialValue",
+                    "minValue",
+                    "maxValue",
+                ],
+            )?;
             let id = required(&ctx, *n, "varID")?.trim().to_string();
             if id.is_empty() {
                 return Err(ctx.err(*n, "variableDef with an empty varID"));
@@ -370,17 +466,41 @@ impl Model {
             }
             vars.push(v);
         }
+        // Outputs are read by name (by the models after, by the recording): two of one name
+        // would have one hide the other.
+        for (i, v) in vars.iter().enumerate().filter(|(_, v)| v.is_output) {
+            if let Some(p) = vars[..i].iter().find(|p| p.is_output && p.name == v.name) {
+                return Err(ctx.err(
+                    var_nodes[i],
+                    format!(
+                        "output {} is named {}, as output {} (line {}) is: outputs are read by name",
+                        v.id, v.name, p.id, p.line
+                    ),
+                ));
+            }
+        }
         let mut calcs: Vec<Option<Expr>> = vec![None; vars.len()];
         for (i, n) in var_nodes.iter().enumerate() {
-            if let Some(c) = elements(*n).find(|c| name(*c) == "calculation") {
+            if let Some(c) = only(&ctx, *n, "calculation")? {
                 if vars[i].kind == Kind::Input {
                     return Err(ctx.err(
                         c,
                         format!("variable {} is an input and has a calculation", vars[i].id),
                     ));
                 }
-                let math = elements(c)
-                    .find(|m| name(*m) == "math")
+                for k in elements(c) {
+                    if name(k) != "math" && !is_metadata(k) {
+                        return Err(ctx.err(
+                            k,
+                            format!(
+                                "unsupported element <{}> in the calculation of {}",
+                                name(k),
+                                vars[i].id
+                            ),
+                        ));
+                    }
+                }
+                let math = only(&ctx, c, "math")?
                     .ok_or_else(|| ctx.err(c, format!("the calculation of {} has no <math>", vars[i].id)))?;
                 calcs[i] = Some(compile_math(&ctx, math)?);
                 vars[i].kind = Kind::Calculation;
@@ -389,7 +509,7 @@ impl Model {
         let mut tables = Vec::new();
         let mut table_of = vec![None; vars.len()];
         for f in &functions {
-            let t = compile_function(&ctx, *f, &breakpoints, &gridded)?;
+            let t = compile_function(&ctx, *f, &breakpoints, &gridded, &vars)?;
             let out = t.output;
             if vars[out].kind != Kind::Constant || table_of[out].is_some() {
                 let how = if vars[out].kind == Kind::Input {
@@ -555,6 +675,35 @@ impl Model {
     }
 }
 
+impl Model {
+    /// That the model passes its own `checkData`: an error naming the first static shot that
+    /// fails, its line and what differs. A vehicle is not assembled from a model that fails
+    /// its own check cases (it is wrong, or aloft reads it wrongly: either way its flight
+    /// could not be trusted).
+    ///
+    /// # Errors
+    /// [`Error::Model`] for the first failing shot.
+    pub fn passes_check_data(&self) -> Result<()> {
+        for (shot, r) in self.shots.iter().zip(self.check_data()) {
+            if let Some(first) = r.failures.first() {
+                return Err(Error::Model {
+                    file: self.source.clone(),
+                    line: shot.line,
+                    message: format!(
+                        "the file's own checkData staticShot '{}' fails ({first}{}): aloft does not fly a model that fails its check cases",
+                        r.name,
+                        match r.failures.len() {
+                            1 => String::new(),
+                            n => format!(", and {} more", n - 1),
+                        }
+                    ),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
 /// Half a unit in the last digit of a number as written (`"1.25"` → 0.005, `"3.2e-4"` →
 /// 5e-6, `"120"` → 0.5).
 fn half_last_digit(text: &str) -> f64 {
@@ -631,12 +780,31 @@ fn axis_from(ctx: &Ctx, n: Node, breakpoints: Vec<f64>) -> Result<Axis> {
     })
 }
 
+/// The factor from values written in `from` to the `to` of the variable they are for: 1
+/// where either is not written or both are the same; otherwise both must be units
+/// [`parse_dml_unit`] knows, of one kind (a table in degrees for a variable in radians is
+/// converted, one in seconds for a variable in feet refused).
+fn unit_factor(ctx: &Ctx, n: Node, what: &str, from: &str, to: &str) -> Result<f64> {
+    if from.is_empty() || to.is_empty() || from == to {
+        return Ok(1.0);
+    }
+    match (parse_dml_unit(from), parse_dml_unit(to)) {
+        (Ok(a), Ok(b)) if a.dim == b.dim => Ok(a.factor / b.factor),
+        _ => Err(ctx.err(
+            n,
+            format!("{what} is in '{from}' and its variable in '{to}', which aloft cannot convert between"),
+        )),
+    }
+}
+
 fn compile_function(
     ctx: &Ctx,
     f: Node,
-    breakpoints: &HashMap<String, Vec<f64>>,
+    breakpoints: &HashMap<String, (Vec<f64>, String)>,
     gridded: &HashMap<String, Node>,
+    vars: &[Variable],
 ) -> Result<Table> {
+    known_attributes(ctx, f, &["name"])?;
     let fname = f.attribute("name").unwrap_or("(unnamed)");
     let mut refs = Vec::new();
     let mut pts = Vec::new();
@@ -644,14 +812,30 @@ fn compile_function(
     let mut defn = None;
     for c in elements(f) {
         match name(c) {
-            "independentVarRef" => refs.push(c),
-            "independentVarPts" => pts.push(c),
+            "independentVarRef" => {
+                known_attributes(ctx, c, &["varID", "min", "max", "extrapolate", "interpolate"])?;
+                refs.push(c);
+            }
+            "independentVarPts" => {
+                known_attributes(
+                    ctx,
+                    c,
+                    &["varID", "name", "units", "sign", "extrapolate", "interpolate"],
+                )?;
+                pts.push(c);
+            }
             "dependentVarRef" | "dependentVarPts" => {
+                known_attributes(ctx, c, &["varID", "name", "units", "sign"])?;
                 if dependent.replace(c).is_some() {
                     return Err(ctx.err(c, format!("function {fname} has two dependent variables")));
                 }
             }
-            "functionDefn" => defn = Some(c),
+            "functionDefn" => {
+                known_attributes(ctx, c, &["name"])?;
+                if defn.replace(c).is_some() {
+                    return Err(ctx.err(c, format!("function {fname} has a second <functionDefn>")));
+                }
+            }
             _ if is_metadata(c) => {}
             other => return Err(ctx.err(c, format!("unsupported element <{other}> in function {fname}"))),
         }
@@ -674,15 +858,42 @@ fn compile_function(
         }
         let bp = numbers(ctx, pts[0])?;
         check_breakpoints(ctx, pts[0], fname, &bp)?;
-        let data = numbers(ctx, dep)?;
-        (vec![axis_from(ctx, pts[0], bp)?], data, dep)
+        let axis = axis_from(ctx, pts[0], bp)?;
+        let units = |n: Node| n.attribute("units").unwrap_or("").trim().to_string();
+        let k = unit_factor(
+            ctx,
+            pts[0],
+            &format!("independentVarPts of function {fname}"),
+            &units(pts[0]),
+            &vars[axis.input].units,
+        )?;
+        let axis = Axis {
+            breakpoints: axis.breakpoints.iter().map(|x| x * k).collect(),
+            ..axis
+        };
+        let k = unit_factor(
+            ctx,
+            dep,
+            &format!("dependentVarPts of function {fname}"),
+            &units(dep),
+            &vars[output].units,
+        )?;
+        let data: Vec<f64> = numbers(ctx, dep)?.iter().map(|x| x * k).collect();
+        (vec![axis], data, dep)
     } else {
         let defn = defn.ok_or_else(|| ctx.err(f, format!("function {fname} has no functionDefn")))?;
         let mut table = None;
         for c in elements(defn) {
             match name(c) {
-                "griddedTableDef" => table = Some(c),
+                "griddedTableDef" | "griddedTableRef" if table.is_some() => {
+                    return Err(ctx.err(c, format!("function {fname} has a second table")));
+                }
+                "griddedTableDef" => {
+                    known_attributes(ctx, c, &["name", "gtID", "units"])?;
+                    table = Some(c);
+                }
                 "griddedTableRef" => {
+                    known_attributes(ctx, c, &["gtID"])?;
                     let id = required(ctx, c, "gtID")?;
                     table = Some(*gridded.get(id).ok_or_else(|| {
                         ctx.err(
@@ -710,10 +921,15 @@ fn compile_function(
                                 ctx.err(b, format!("<{}> in breakpointRefs (expected bpRef)", name(b)))
                             );
                         }
+                        known_attributes(ctx, b, &["bpID"])?;
                         bp_ids.push((b, required(ctx, b, "bpID")?));
                     }
                 }
-                "dataTable" => data_node = Some(c),
+                "dataTable" => {
+                    if data_node.replace(c).is_some() {
+                        return Err(ctx.err(c, "a second <dataTable> in griddedTableDef (it takes one)"));
+                    }
+                }
                 _ if is_metadata(c) => {}
                 other => return Err(ctx.err(c, format!("unsupported element <{other}> in griddedTableDef"))),
             }
@@ -731,12 +947,31 @@ fn compile_function(
         }
         let mut axes = Vec::new();
         for (r, (b, id)) in refs.iter().zip(&bp_ids) {
-            let bp = breakpoints
+            let (bp, units) = breakpoints
                 .get(*id)
                 .ok_or_else(|| ctx.err(*b, format!("bpRef {id}: no breakpointDef has that bpID")))?;
-            axes.push(axis_from(ctx, *r, bp.clone())?);
+            let axis = axis_from(ctx, *r, bp.clone())?;
+            let k = unit_factor(
+                ctx,
+                *b,
+                &format!("breakpointDef {id}"),
+                units,
+                &vars[axis.input].units,
+            )?;
+            axes.push(Axis {
+                breakpoints: axis.breakpoints.iter().map(|x| x * k).collect(),
+                ..axis
+            });
         }
-        (axes, numbers(ctx, data_node)?, data_node)
+        let k = unit_factor(
+            ctx,
+            table,
+            &format!("the table of function {fname}"),
+            table.attribute("units").unwrap_or("").trim(),
+            &vars[output].units,
+        )?;
+        let data: Vec<f64> = numbers(ctx, data_node)?.iter().map(|x| x * k).collect();
+        (axes, data, data_node)
     };
     if axes.is_empty() || axes.len() > MAX_DIMS {
         return Err(ctx.err(
@@ -1275,5 +1510,151 @@ mod tests {
         assert!(e.starts_with("cut.dml: line 1: not well-formed XML"), "{e}");
         let e = Model::parse("<html/>", "x.dml").unwrap_err().to_string();
         assert!(e.contains("the root element is <html>"), "{e}");
+    }
+
+    /// A table of `y` against `x` (`x` in `xunits`), with `extra` inside the
+    /// griddedTableDef after its dataTable and `bp` as the breakpoints' element text.
+    fn table(xunits: &str, bp_attrs: &str, bp: &str, gt_attrs: &str, data: &str, extra: &str) -> String {
+        format!(
+            "<variableDef varID=\"x\" units=\"{xunits}\"><isInput/></variableDef>\n\
+             <variableDef varID=\"y\" units=\"nd\"><isOutput/></variableDef>\n\
+             <breakpointDef bpID=\"B\"{bp_attrs}><bpVals>{bp}</bpVals></breakpointDef>\n\
+             <function name=\"f\"><independentVarRef varID=\"x\"/><dependentVarRef varID=\"y\"/>\n\
+             <functionDefn><griddedTableDef{gt_attrs}><breakpointRefs><bpRef bpID=\"B\"/></breakpointRefs>\
+             <dataTable>{data}</dataTable>{extra}</griddedTableDef></functionDefn></function>"
+        )
+    }
+
+    #[test]
+    fn what_would_silently_lose_or_change_a_value_is_refused() {
+        let err = |body: &str| model(body).unwrap_err().to_string();
+        // One of each: a second calculation, math, bpVals, dataTable, table or definition.
+        let calc = |inner: &str| format!("<variableDef varID=\"a\" units=\"nd\">{inner}</variableDef>");
+        let one = format!("<calculation><math {MATH}><cn>1</cn></math></calculation>");
+        let e = err(&calc(&format!("{one}{one}")));
+        assert!(e.contains("a second <calculation> in <variableDef>"), "{e}");
+        let e = err(&calc(&format!(
+            "<calculation><math {MATH}><cn>1</cn></math><math {MATH}><cn>2</cn></math></calculation>"
+        )));
+        assert!(e.contains("a second <math> in <calculation>"), "{e}");
+        let e = err("<breakpointDef bpID=\"B\"><bpVals>0 1</bpVals><bpVals>0 2</bpVals></breakpointDef>");
+        assert!(e.contains("a second <bpVals> in <breakpointDef>"), "{e}");
+        let e = err(&table("nd", "", "0 1", "", "1 2", "<dataTable>3 4</dataTable>"));
+        assert!(e.contains("a second <dataTable> in griddedTableDef"), "{e}");
+        // Number lists: an empty field, an element inside, a non-finite value.
+        let e = err(&table("nd", "", "0 1 2", "", "10,,20,30", ""));
+        assert!(
+            e.contains("<dataTable> has a comma with no number before it (value 2)"),
+            "{e}"
+        );
+        let e = err(&table("nd", "", "0 1", "", "10, 20 <x>30</x>", ""));
+        assert!(
+            e.contains(
+                "<dataTable> holds only numbers (separated by commas or whitespace), not an element <x>"
+            ),
+            "{e}"
+        );
+        assert!(
+            model(&table("nd", "", "0 1", "", "10, 20,", "")).is_ok(),
+            "a list may end with a comma"
+        );
+        let e = err("<variableDef varID=\"a\" units=\"nd\" initialValue=\"1e999\"/>");
+        assert!(e.contains("initialValue=\"1e999\" is not finite"), "{e}");
+        // Attributes aloft does not know (a misspelt one would mean its default).
+        let e = err(&table("nd", "", "0 1", "", "1 2", "").replace(
+            "<independentVarRef varID=\"x\"/>",
+            "<independentVarRef varID=\"x\" extrapolation=\"both\"/>",
+        ));
+        assert!(
+            e.contains("unsupported attribute extrapolation=\"both\" on <independentVarRef>"),
+            "{e}"
+        );
+        let e = err("<variableDef varID=\"a\" units=\"nd\" initialValue=\"1\" maxvalue=\"0\"/>");
+        assert!(
+            e.contains("unsupported attribute maxvalue=\"0\" on <variableDef>"),
+            "{e}"
+        );
+        // Numbers and names in MathML: nothing but their text.
+        let e = err(&calc(&format!(
+            "<calculation><math {MATH}><cn>2<b>9</b></cn></math></calculation>"
+        )));
+        assert!(e.contains("<cn> holds a number"), "{e}");
+        let e = err(&calc(&format!(
+            "<calculation><math {MATH}><cn type=\"integer\">1.5</cn></math></calculation>"
+        )));
+        assert!(
+            e.contains("<cn type=\"integer\">1.5</cn> is not an integer"),
+            "{e}"
+        );
+        let e = err(&calc(&format!(
+            "<calculation><math {MATH}><cn type=\"rational\">1<sep/>0</cn></math></calculation>"
+        )));
+        assert!(e.contains("is not a finite number"), "{e}");
+        let e = err(&calc(&format!(
+            "<calculation><math {MATH}><apply><csymbol definitionURL=\"http://example.org/#hypot\">atan2</csymbol><cn>1</cn><cn>1</cn></apply></math></calculation>"
+        )));
+        assert!(e.contains("unsupported csymbol 'atan2'"), "{e}");
+        // Two outputs of one name.
+        let e = err("<variableDef varID=\"a\" name=\"q\" units=\"nd\" initialValue=\"1\"><isOutput/></variableDef>\n\
+                     <variableDef varID=\"b\" name=\"q\" units=\"nd\" initialValue=\"2\"><isOutput/></variableDef>");
+        assert!(
+            e.contains("line 4: output b is named q, as output a (line 3) is"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn breakpoints_and_tables_in_other_units_are_converted_or_refused() {
+        let eval = |m: &Model, x: f64| {
+            let mut v = m.initial_values();
+            v[0] = x;
+            m.evaluate(&mut v);
+            v[1]
+        };
+        // Breakpoints in degrees for a variable in radians: 0.5 rad is 28.65 deg.
+        let m = model(&table("rad", " units=\"deg\"", "0 90", "", "0 90", "")).unwrap();
+        assert!((eval(&m, 0.5) - 0.5f64.to_degrees()).abs() < 1e-12);
+        // Values in percent for a variable without dimension.
+        let m = model(&table("nd", "", "0 1", " units=\"pct\"", "0 100", "")).unwrap();
+        assert!((eval(&m, 0.25) - 0.25).abs() < 1e-15);
+        // The same units need no conversion, and the values are as written, bit for bit.
+        let m = model(&table("deg", " units=\"deg\"", "0 0.1", "", "0 0.3", "")).unwrap();
+        assert_eq!(eval(&m, 0.1), 0.3);
+        let e = model(&table("ft", " units=\"s\"", "0 1", "", "0 1", ""))
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains(
+                "breakpointDef B is in 's' and its variable in 'ft', which aloft cannot convert between"
+            ),
+            "{e}"
+        );
+        let e = model(&table("ft", " units=\"furlongs\"", "0 1", "", "0 1", ""))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("cannot convert"), "{e}");
+    }
+
+    #[test]
+    fn a_model_that_fails_its_own_check_data_is_refused() {
+        let body = |want: &str| {
+            format!(
+                "<variableDef varID=\"k\" units=\"nd\" initialValue=\"2\"/>\n\
+                 <variableDef varID=\"y\" units=\"nd\"><calculation><math {MATH}><apply><times/><cn>3</cn><ci>k</ci></apply></math></calculation><isOutput/></variableDef>\n\
+                 <checkData><staticShot name=\"s\"><checkInputs/><checkOutputs><signal><varID>y</varID><signalValue>{want}</signalValue><tol>1e-6</tol></signal></checkOutputs></staticShot></checkData>"
+            )
+        };
+        assert!(model(&body("6")).unwrap().passes_check_data().is_ok());
+        let e = model(&body("999"))
+            .unwrap()
+            .passes_check_data()
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(
+                "t.dml: line 5: the file's own checkData staticShot 's' fails (output y: got 6, expected 999"
+            ),
+            "{e}"
+        );
     }
 }

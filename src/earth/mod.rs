@@ -209,9 +209,10 @@ impl Ellipsoid {
     /// longitude, which is all the equations of motion need of the geodetic position.
     ///
     /// Two Bowring iterations on the reduced latitude (`tan β = (b/a) tan φ`, then
-    /// `tan φ = (z + e'² b sin³β) / (ρ − e² a cos³β)`), from `tan β = a z / (b ρ)`, in the
-    /// homogeneous form of [`Ellipsoid::bowring`]: five square roots and four divisions. Away from
-    /// the centre this agrees with [`Ellipsoid::to_geodetic`] to 1e-8 m in height and 1e-15
+    /// `tan φ = (z + e'² b sin³β) / (ρ − e² a cos³β)`), from `tan β = a z / (b ρ)`, in
+    /// homogeneous form (each normalisation but the last a cube of the norm instead of two
+    /// divisions): five square roots and six divisions, two of them the ellipsoid's b/a and
+    /// e'², the same for every point. Away from the centre this agrees with [`Ellipsoid::to_geodetic`] to 1e-8 m in height and 1e-15
     /// in the sines (`tests/geodesy.rs` checks both from −5 km to 2000 km, poles included),
     /// at a third of the cost.
     #[must_use]

@@ -301,7 +301,7 @@ impl Scenario {
             // end after it, and an output time between two steps would be recorded late.
             for (key, value) in [("output_step", output_step), ("duration", duration)] {
                 let ratio = value / step;
-                if (ratio - ratio.round()).abs() > 1e-9 * ratio || ratio.round() < 1.0 {
+                if (ratio - ratio.round()).abs() > rk4_grid_tolerance(ratio) || ratio.round() < 1.0 {
                     return Err(top.err(
                         key,
                         format!(
@@ -347,6 +347,15 @@ impl Scenario {
             record,
         })
     }
+}
+
+/// How near a whole number `steps` (a time over the RK4 step) must be for the time to be on
+/// the step grid: within 1e-9 of a step, or 1e-12 of the count where that is more (the
+/// quotient's own rounding grows with it, to 1e-16 of it). The scenario's duration and event
+/// times are checked, and `Simulation::run_until` finds its last step, with this one rule.
+#[must_use]
+pub fn rk4_grid_tolerance(steps: f64) -> f64 {
+    1e-9_f64.max(1e-12 * steps.abs())
 }
 
 /// Whether `name` is a channel a simulation of `vehicle` records, or an error at `path`.
@@ -598,7 +607,7 @@ fn parse_events(
         }
         if let IntegratorSpec::Rk4 { step } = integrator {
             let k = at / step;
-            if (k - k.round()).abs() > 1e-9 * k.max(1.0) {
+            if (k - k.round()).abs() > rk4_grid_tolerance(k) {
                 return Err(eo.err(
                     "at",
                     format!(
@@ -849,6 +858,7 @@ fn parse_vehicle(o: Obj, files: &dyn Files) -> Result<Vehicle> {
                 .unwrap_or(&reference)
                 .to_string();
             let model = crate::daveml::Model::parse(&text, &label)?;
+            model.passes_check_data()?;
             let mut constants = Vec::new();
             if let Some(c) = mo.opt_obj("constants")? {
                 for (k, v) in c.entries() {

@@ -200,8 +200,9 @@ impl Simulation {
     /// events at t = 0, and record the initial state.
     ///
     /// # Errors
-    /// [`Error::Simulation`] if the trim fails (the message gives its residuals) or the
-    /// initial state is not finite.
+    /// [`Error::Simulation`] if the trim fails (the message gives its residuals), the
+    /// initial state is not finite, or a stop condition holds at the start (the run could
+    /// not take a step).
     pub fn new(scenario: Scenario) -> Result<Self> {
         let model = Model::new(scenario.planet.clone(), scenario.vehicle.clone());
         let n = model.dim();
@@ -586,8 +587,9 @@ impl Simulation {
     /// history.
     ///
     /// # Errors
-    /// The trim fails, or the state is not finite; the simulation is then unchanged (its
-    /// time, state, inputs, external loads, history and start are those it had before).
+    /// The trim fails, the state is not finite, or a stop condition holds at the new start;
+    /// the simulation is then unchanged (its time, state, inputs, external loads, history and
+    /// start are those it had before).
     pub fn reset_to(&mut self, ic: InitialConditions) -> Result<()> {
         // What start_from changes before it can fail (the trim and the events at t = 0 set
         // inputs; the time, state, history and integrator change only once it has succeeded).
@@ -691,7 +693,8 @@ impl Simulation {
     }
 
     /// Advance to time `t_end` (s), or until the run stops. With RK4 the simulation stops on
-    /// the first step time at or after `t_end` (within 1e-9 of a step); with Dormand–Prince
+    /// the first step time at or after `t_end` (within
+    /// [`rk4_grid_tolerance`](crate::scenario::rk4_grid_tolerance)); with Dormand–Prince
     /// exactly at `t_end`. Asking for the time the simulation is at does nothing.
     ///
     /// # Errors
@@ -715,7 +718,7 @@ impl Simulation {
             )));
         }
         let behind = match &self.stepper {
-            Stepper::Rk4 { h, .. } => ((t_end / h) - 1e-9).ceil() < self.steps as f64,
+            Stepper::Rk4 { h, .. } => rk4_steps_to(t_end, *h) < self.steps as f64,
             Stepper::Dopri { .. } => t_end < self.t,
         };
         if behind {
@@ -734,7 +737,7 @@ impl Simulation {
         }
         match &self.stepper {
             Stepper::Rk4 { h, .. } => {
-                let target_steps = ((t_end / h) - 1e-9).ceil() as u64;
+                let target_steps = rk4_steps_to(t_end, *h) as u64;
                 while self.steps < target_steps && self.stopped.is_none() {
                     self.step_rk4()?;
                 }
@@ -1474,6 +1477,14 @@ impl Grid {
             _ => k as f64 * self.h,
         }
     }
+}
+
+/// The number of RK4 steps of `h` after which the time is at or past `t`: the first step time
+/// at or after it, a time within [`crate::scenario::rk4_grid_tolerance`] of a step being that
+/// step's.
+fn rk4_steps_to(t: f64, h: f64) -> f64 {
+    let r = t / h;
+    (r - crate::scenario::rk4_grid_tolerance(r)).ceil()
 }
 
 #[cfg(test)]

@@ -281,7 +281,10 @@ impl Simulation {
             ));
         }
         let uncounted = u64::from(r.pending && at_output);
-        let (lowest, highest) = (normal.saturating_sub(1 + uncounted), normal - uncounted);
+        // The one less after set_recording is RK4's alone (Dormand–Prince's outputs fall on
+        // its grid exactly): accepted there, a restore would record the output twice.
+        let slack = u64::from(matches!(self.stepper, Stepper::Rk4 { .. }));
+        let (lowest, highest) = (normal.saturating_sub(slack + uncounted), normal - uncounted);
         if r.next_output < lowest || r.next_output > highest {
             return refuse(format!(
                 "its output count {} is not one a run has at its time {} s (it would be {normal})",
@@ -390,7 +393,8 @@ impl Simulation {
 
     /// Continue from a [`Simulation::snapshot`] of a run of the same scenario (the same
     /// [`FINGERPRINTED`] parts; its name, recording, initial conditions, trim and duration may
-    /// differ): the state, the inputs, the external loads, the stop and the integrator's state
+    /// differ, though the default ground contact of a run that starts above the ground is a
+    /// stop condition that one starting on it has not): the state, the inputs, the external loads, the stop and the integrator's state
     /// are those of the snapshot; the recording starts again with the restored state as its
     /// first sample (as after [`Simulation::set_recording`]). What the simulation started from
     /// ([`Simulation::trim`], [`Simulation::initial_conditions`], where [`Simulation::reset`]

@@ -264,6 +264,61 @@ impl Sinks {
         }
     }
 
+    /// Body-axis coefficients, wind-axis lift and drag, and dimensional loads are ways of
+    /// giving the same aerodynamic force and moment: refuse a vehicle whose models give one
+    /// axis two ways (each would be added to the other).
+    fn check_alternatives(&self, instances: &[Instance], path: &str) -> Result<()> {
+        const AXIS: [&str; 3] = ["X", "Y", "Z"];
+        const MOMENT: [&str; 3] = ["roll", "pitch", "yaw"];
+        let name = |s: &Sink| {
+            let inst = &instances[s.model];
+            let v = &inst.model.variables()[s.var];
+            format!("{} ({}, line {} of {})", v.id, v.name, v.line, inst.label)
+        };
+        let c = &self.coefficient;
+        let twice = |what: String, a: &Option<Sink>, b: &Option<Sink>| -> Result<()> {
+            match (a, b) {
+                (Some(a), Some(b)) => Err(Error::scenario(
+                    format!("{path}.models"),
+                    format!(
+                        "the {what} is given twice, by {} and by {}: body-axis coefficients, wind-axis lift and \
+                         drag, and dimensional loads are alternatives (each would be added to the other)",
+                        name(a),
+                        name(b)
+                    ),
+                )),
+                _ => Ok(()),
+            }
+        };
+        for k in [0, 2] {
+            for wind in [6, 7] {
+                twice(
+                    format!("aerodynamic force along body {}", AXIS[k]),
+                    &c[k],
+                    &c[wind],
+                )?;
+                twice(
+                    format!("aerodynamic force along body {}", AXIS[k]),
+                    &self.aero_force[k],
+                    &c[wind],
+                )?;
+            }
+        }
+        for k in 0..3 {
+            twice(
+                format!("aerodynamic force along body {}", AXIS[k]),
+                &c[k],
+                &self.aero_force[k],
+            )?;
+            twice(
+                format!("aerodynamic {} moment", MOMENT[k]),
+                &c[3 + k],
+                &self.aero_moment[k],
+            )?;
+        }
+        Ok(())
+    }
+
     fn all(&self) -> impl Iterator<Item = &Sink> {
         self.coefficient
             .iter()
@@ -411,6 +466,8 @@ impl Vehicle {
         let mut needs_attitude = false;
         let mut signal_needs = 0u8;
         let mut state_units: Vec<Option<(String, Unit)>> = vec![None; spec.states.len()];
+        // Standard-named variables not marked as outputs: (model, variable, what they name).
+        let mut unmarked = Vec::new();
         for (i, ms) in spec.models.iter().enumerate() {
             let here = model_path(i, ms);
             let err = |m: String| Error::scenario(&here, m);
@@ -541,22 +598,36 @@ impl Vehicle {
             }
             // Standard outputs.
             for (k, v) in vars.iter().enumerate() {
-                if !v.is_output {
-                    continue;
-                }
                 let Some(&(_, dim, slot)) = STANDARD
                     .iter()
                     .find(|(names, _, _)| names.iter().any(|n| same(n, &v.name) || same(n, &v.id)))
                 else {
                     continue;
                 };
+                if !v.is_output {
+                    // An input of that name reads it; another variable of that name is
+                    // internal (NASA's F16_inertia keeps its own referenceWingChord), which is
+                    // fine where some model gives the quantity, and a forgotten <isOutput/>
+                    // where none does (checked below, once every model is in).
+                    if !v.is_input() {
+                        unmarked.push((i, k, slot));
+                    }
+                    continue;
+                }
                 let unit = unit_as(model, k, dim, &format!("the standard output {}", v.name))
                     .map_err(|e| err(e.to_string()))?;
                 let place = sinks.slot(slot);
                 if let Some(prev) = place {
+                    // The earlier one may be of this model (not among the instances yet).
+                    let by = if prev.model == i {
+                        let p = &vars[prev.var];
+                        format!("{} ({}, line {}) of the same model", p.id, p.name, p.line)
+                    } else {
+                        instances[prev.model].label.clone()
+                    };
                     return Err(err(format!(
-                        "output {} ({}) is also given by {}: each standard quantity comes from one model",
-                        v.id, v.name, instances[prev.model].label
+                        "output {} ({}, line {}) is also given by {by}: each standard quantity comes from one variable of one model",
+                        v.id, v.name, v.line
                     )));
                 }
                 *place = Some(Sink {
@@ -573,6 +644,20 @@ impl Vehicle {
                 dynamic,
             });
         }
+        for &(i, k, slot) in &unmarked {
+            if sinks.slot(slot).is_none() {
+                let v = &instances[i].model.variables()[k];
+                return Err(Error::scenario(
+                    model_path(i, &spec.models[i]),
+                    format!(
+                        "variable {} ({}, line {}) has the standard name of a quantity aloft reads, and no model \
+                         gives that quantity: mark it <isOutput/> (unmarked, it is internal and unused)",
+                        v.id, v.name, v.line
+                    ),
+                ));
+            }
+        }
+        sinks.check_alternatives(&instances, path)?;
         // Values of the vehicle inputs.
         let mut input_values: Vec<f64> = inputs.iter().map(|d| d.default.unwrap_or(f64::NAN)).collect();
         let mut set = vec![false; inputs.len()];

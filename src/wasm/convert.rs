@@ -329,10 +329,10 @@ pub fn number_arg(v: &JsValue, what: &str) -> Result<f64, JsError> {
         .ok_or_else(|| JsError::new(&format!("{what} must be a number, got {}", kind(v))))
 }
 
-/// What kind of JS value `v` is, for messages.
 /// What a JS value is, for a message: `null`, its `typeof`, or for an object its
-/// constructor's name (`Float32Array`, `Array`), read without calling into anything that
-/// could throw past wasm (`Reflect.get` is caught).
+/// constructor's name (`Float32Array`, `Array`). Both properties are read with `Reflect.get`,
+/// whose exceptions (a throwing getter, a revoked proxy) are caught: nothing here can throw
+/// through wasm.
 fn kind(v: &JsValue) -> String {
     if v.is_null() {
         return "null".to_string();
@@ -343,8 +343,9 @@ fn kind(v: &JsValue) -> String {
     }
     js_sys::Reflect::get(v, &JsValue::from_str("constructor"))
         .ok()
-        .and_then(|c| c.dyn_into::<js_sys::Function>().ok())
-        .and_then(|f| f.name().as_string())
+        .filter(JsValue::is_function)
+        .and_then(|c| js_sys::Reflect::get(&c, &JsValue::from_str("name")).ok())
+        .and_then(|n| n.as_string())
         .filter(|n| !n.is_empty())
         .unwrap_or(typeof_)
 }

@@ -144,7 +144,8 @@ impl JsSimulation {
 
     /// Start again at t = 0 from other initial conditions (the `initial` section of a
     /// scenario); the trim, if any, is done again from them. When that fails (bad
-    /// conditions, a trim that does not converge) it throws and the simulation is unchanged.
+    /// conditions, a trim that does not converge, a stop condition that holds there) it
+    /// throws and the simulation is unchanged.
     #[wasm_bindgen(js_name = resetTo)]
     pub fn reset_to(
         &mut self,
@@ -163,7 +164,9 @@ impl JsSimulation {
 
     /// Continue from a `snapshot` of the same scenario: the same planet, vehicle, integrator,
     /// output step, events and stop conditions (name, recording, initial conditions, trim and
-    /// duration may differ). The recording starts again with the restored state as its first
+    /// duration may differ; but a scenario that starts above the ground stops there by
+    /// default, unless its `stop.ground` says otherwise, and one that starts on it does not,
+    /// so their stop conditions differ). The recording starts again with the restored state as its first
     /// sample; `trimResult`, `reset()` and the initial conditions stay this simulation's own.
     /// Damaged bytes, another format version or another scenario (the message names the
     /// parts that differ) are refused, and nothing changes.

@@ -188,6 +188,10 @@ test("ten thousand failing calls with hostile arguments leave the module working
   const trap = new Proxy({}, { ownKeys() { throw new Error("trap"); } });
   const throwingFile = { get "Atmos_09_sim_01.csv"() { throw new Error("boom"); } };
   const deepArray = [revoked];
+  // Objects whose constructor, or its name, throws when read (an error message names the
+  // constructor of a wrong argument).
+  const badConstructor = { get constructor() { throw new Error("boom-constructor"); } };
+  const badName = { constructor: class { static get name() { throw new Error("boom-name"); } } };
   const dead = fromCase("09");
   dead.free();
   const live = fromCase("09");
@@ -208,6 +212,9 @@ test("ten thousand failing calls with hostile arguments leave the module working
     [() => live.runUntil("1"), "runUntil: t must be a number, got string"],
     [() => live.setInput(revoked, 1), "setInput: name must be a string, got object"],
     [() => live.channel(revoked), "channel: name must be a string, got object"],
+    [() => live.restore(badName), "restore: bytes must be a Uint8Array, got object"],
+    [() => live.restore(badConstructor), "restore: bytes must be a Uint8Array, got object"],
+    [() => live.observe(new (class Obs {})()), "observe: out must be a Float64Array, got Obs"],
     [() => Simulation.fromCase(revoked), "fromCase: id must be a string, got object"],
     [() => formatReport(getter), /cannot be read: boom/],
     [() => formatReport(revoked), /cannot be read: .*revoked/],

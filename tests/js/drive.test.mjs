@@ -201,6 +201,9 @@ test("recording can be chosen or switched off from JS", () => {
   sim.run();
   assert.equal(sim.sampleCount, 0);
   assert.throws(() => sim.setRecording({ channels: ["nope"] }), /'nope' is not a channel/);
+  // A channel the recording leaves out is not an unknown one.
+  assert.throws(() => sim.channel("altitudeMsl_ft"), { message: "channel 'altitudeMsl_ft' is not recorded (the recording is off or leaves it out: see channelNames(), setRecording())" });
+  assert.throws(() => sim.channel("nope"), { message: "unknown channel 'nope' (see channelNames())" });
   sim.free();
 });
 
