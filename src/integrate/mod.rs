@@ -58,33 +58,67 @@ impl Rk4 {
         }
     }
 
-    /// Scratch for a system of `n` states.
+    /// Scratch for a system of `n` states (none on the heap for a system that steps on the
+    /// stack).
     #[must_use]
     pub fn new(n: usize) -> Self {
+        let m = if n <= STACK_STATES { 0 } else { n };
         Self {
-            k: std::array::from_fn(|_| vec![0.0; n]),
-            tmp: vec![0.0; n],
+            k: std::array::from_fn(|_| vec![0.0; m]),
+            tmp: vec![0.0; m],
         }
     }
 
     /// One step of size `h` from `(t, x)`; the result goes to `out` (which may not alias `x`).
+    ///
+    /// A system of at most [`STACK_STATES`] states (a rigid body and a few more) steps with its
+    /// stage vectors and a copy of its state on the stack, at fixed offsets from the frames the
+    /// derivative runs in. On the heap their addresses relative to the stack depend on where
+    /// the process's stack lands: in about half of all processes a load behind a store at an
+    /// address 4 KiB apart (4K aliasing) made the sphere's native step a third slower
+    /// (BENCHMARKS.md); the arithmetic, and so every result, is the same either way.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, x: &[f64], out: &mut [f64]) {
-        let [k1, k2, k3, k4] = &mut self.k;
-        let tmp = &mut self.tmp;
-        let c = Rk4Tableau::C;
-        let w = Rk4Tableau::B;
-        sys.derivative(t, x, k1);
-        axpy(tmp, x, h * Rk4Tableau::A[1][0], k1);
-        sys.derivative(t + c[1] * h, tmp, k2);
-        axpy(tmp, x, h * Rk4Tableau::A[2][1], k2);
-        sys.derivative(t + c[2] * h, tmp, k3);
-        axpy(tmp, x, h * Rk4Tableau::A[3][2], k3);
-        sys.derivative(t + c[3] * h, tmp, k4);
-        for i in 0..x.len() {
-            out[i] = x[i] + h * (w[0] * k1[i] + w[1] * k2[i] + w[2] * k3[i] + w[3] * k4[i]);
+        let n = x.len();
+        if n <= STACK_STATES {
+            let mut b = [[0.0; STACK_STATES]; 6];
+            let [k1, k2, k3, k4, tmp, xs] = &mut b;
+            xs[..n].copy_from_slice(x);
+            let k = [&mut k1[..n], &mut k2[..n], &mut k3[..n], &mut k4[..n]];
+            rk4_stages(sys, t, h, &xs[..n], out, k, &mut tmp[..n]);
+        } else {
+            let [k1, k2, k3, k4] = &mut self.k;
+            rk4_stages(sys, t, h, x, out, [k1, k2, k3, k4], &mut self.tmp);
         }
-        sys.project(out);
     }
+}
+
+/// Systems of up to this many states step on the stack (see [`Rk4::step`]).
+pub const STACK_STATES: usize = 16;
+
+/// The four stages of a classical RK4 step and their weighted sum, in the scratch given.
+#[inline]
+fn rk4_stages<S: OdeSystem + ?Sized>(
+    sys: &mut S,
+    t: f64,
+    h: f64,
+    x: &[f64],
+    out: &mut [f64],
+    [k1, k2, k3, k4]: [&mut [f64]; 4],
+    tmp: &mut [f64],
+) {
+    let c = Rk4Tableau::C;
+    let w = Rk4Tableau::B;
+    sys.derivative(t, x, k1);
+    axpy(tmp, x, h * Rk4Tableau::A[1][0], k1);
+    sys.derivative(t + c[1] * h, tmp, k2);
+    axpy(tmp, x, h * Rk4Tableau::A[2][1], k2);
+    sys.derivative(t + c[2] * h, tmp, k3);
+    axpy(tmp, x, h * Rk4Tableau::A[3][2], k3);
+    sys.derivative(t + c[3] * h, tmp, k4);
+    for i in 0..x.len() {
+        out[i] = x[i] + h * (w[0] * k1[i] + w[1] * k2[i] + w[2] * k3[i] + w[3] * k4[i]);
+    }
+    sys.project(out);
 }
 
 /// `out = x + a * k`.
