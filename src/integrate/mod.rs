@@ -73,10 +73,11 @@ impl Rk4 {
     ///
     /// A system of at most [`STACK_STATES`] states (a rigid body and a few more) steps with its
     /// stage vectors and a copy of its state on the stack, at fixed offsets from the frames the
-    /// derivative runs in. On the heap their addresses relative to the stack depend on where
-    /// the process's stack lands: in about half of all processes a load behind a store at an
-    /// address 4 KiB apart (4K aliasing) made the sphere's native step a third slower
-    /// (BENCHMARKS.md); the arithmetic, and so every result, is the same either way.
+    /// derivative runs in, and needs no heap scratch. On the heap their addresses relative to
+    /// the stack depend on where the process's stack lands, and the native sphere's speed
+    /// followed that (a third slower at five of eight stack offsets, fast at all 32 measured
+    /// after this change; BENCHMARKS.md says how far that was established). The arithmetic,
+    /// and so every result, is the same either way.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, x: &[f64], out: &mut [f64]) {
         let n = x.len();
         if n <= STACK_STATES {
