@@ -238,18 +238,29 @@ pub(crate) fn elements<'a, 'input>(n: Node<'a, 'input>) -> impl Iterator<Item = 
     n.children().filter(Node::is_element)
 }
 
-/// The text of a token element (`<ci>`, `<csymbol>`): its text nodes joined, comments
-/// dropped; an element inside is an error (its text would be lost).
-fn text_of(ctx: &Ctx, n: Node) -> Result<String> {
+/// The text nodes of `n` joined, each comment between them replaced by `comment`; the first
+/// child that is neither (an element, a processing instruction) is the error, for the caller
+/// to word: its content would otherwise be lost.
+pub(crate) fn text_content<'a, 'i>(
+    n: Node<'a, 'i>,
+    comment: &str,
+) -> std::result::Result<String, Node<'a, 'i>> {
     let mut text = String::new();
     for c in n.children() {
         if c.is_text() {
             text.push_str(c.text().unwrap_or(""));
-        } else if !c.is_comment() {
-            return Err(ctx.err(c, format!("<{}> holds text only", n.tag_name().name())));
+        } else if c.is_comment() {
+            text.push_str(comment);
+        } else {
+            return Err(c);
         }
     }
     Ok(text)
+}
+
+/// The text of a token element (`<ci>`, `<csymbol>`), comments dropped.
+fn text_of(ctx: &Ctx, n: Node) -> Result<String> {
+    text_content(n, "").map_err(|c| ctx.err(c, format!("<{}> holds text only", n.tag_name().name())))
 }
 
 /// Compile the content of a `<math>` element.

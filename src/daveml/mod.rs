@@ -32,7 +32,7 @@ pub use table::{Axis, Interpolation, Table, MAX_DIMS};
 
 use std::collections::HashMap;
 
-use expr::{compile_math, elements, Expr};
+use expr::{compile_math, elements, text_content, Expr};
 use roxmltree::Node;
 
 use crate::error::{Error, Result};
@@ -202,23 +202,17 @@ fn name<'a>(n: Node<'a, '_>) -> &'a str {
 /// element or processing instruction among them, or two commas with no number between, is
 /// an error: either would silently drop or shift a value.
 fn numbers(ctx: &Ctx, n: Node) -> Result<Vec<f64>> {
-    let mut text = String::new();
-    for c in n.children() {
-        if c.is_text() {
-            text.push_str(c.text().unwrap_or(""));
-        } else if c.is_comment() {
-            text.push(' ');
-        } else {
-            return Err(ctx.err(
-                c,
-                format!(
-                    "<{}> holds only numbers (separated by commas or whitespace), not {}",
-                    name(n),
-                    describe(c)
-                ),
-            ));
-        }
-    }
+    // A comment separates numbers, as whitespace does.
+    let text = text_content(n, " ").map_err(|c| {
+        ctx.err(
+            c,
+            format!(
+                "<{}> holds only numbers (separated by commas or whitespace), not {}",
+                name(n),
+                describe(c)
+            ),
+        )
+    })?;
     let mut out = Vec::new();
     // A comma ends a field that must hold a number; whitespace separates numbers too.
     let fields: Vec<&str> = text.split(',').collect();
@@ -354,8 +348,8 @@ impl Model {
         }
         let mut header = None;
         let mut var_nodes = Vec::new();
-        // Each breakpoint set with its units as written.
-        let mut breakpoints: HashMap<String, (Vec<f64>, String)> = HashMap::new();
+        // Each breakpoint set with its breakpointDef (whose units it is written in).
+        let mut breakpoints: HashMap<String, (Vec<f64>, Node)> = HashMap::new();
         let mut gridded: HashMap<String, Node> = HashMap::new();
         let mut functions = Vec::new();
         let mut check = Vec::new();
@@ -375,8 +369,7 @@ impl Model {
                         .ok_or_else(|| ctx.err(n, format!("breakpointDef {id} has no <bpVals>")))?;
                     let bp = numbers(&ctx, vals)?;
                     check_breakpoints(&ctx, vals, id, &bp)?;
-                    let units = n.attribute("units").unwrap_or("").trim().to_string();
-                    if breakpoints.insert(id.to_string(), (bp, units)).is_some() {
+                    if breakpoints.insert(id.to_string(), (bp, n)).is_some() {
                         return Err(ctx.err(n, format!("breakpointDef {id} is defined twice")));
                     }
                 }
@@ -673,9 +666,7 @@ impl Model {
             })
             .collect()
     }
-}
 
-impl Model {
     /// That the model passes its own `checkData`: an error naming the first static shot that
     /// fails, its line and what differs. A vehicle is not assembled from a model that fails
     /// its own check cases (it is wrong, or aloft reads it wrongly: either way its flight
@@ -780,16 +771,18 @@ fn axis_from(ctx: &Ctx, n: Node, breakpoints: Vec<f64>) -> Result<Axis> {
     })
 }
 
-/// The factor from values written in `from` to the `to` of the variable they are for: 1
-/// where either is not written or both are the same; otherwise both must be units
-/// [`parse_dml_unit`] knows, of one kind (a table in degrees for a variable in radians is
-/// converted, one in seconds for a variable in feet refused).
-fn unit_factor(ctx: &Ctx, n: Node, what: &str, from: &str, to: &str) -> Result<f64> {
+/// `values`, written in the `units` of node `n` (or, without that attribute, in their
+/// variable's), in the units `to` of the variable they are for: unchanged where both are the
+/// same; otherwise both must be units [`parse_dml_unit`] knows, of one kind (a table in
+/// degrees for a variable in radians is converted, one in seconds for a variable in feet
+/// refused). `what` names the values in the error.
+fn converted(ctx: &Ctx, n: Node, what: &str, values: Vec<f64>, to: &str) -> Result<Vec<f64>> {
+    let from = n.attribute("units").unwrap_or("").trim();
     if from.is_empty() || to.is_empty() || from == to {
-        return Ok(1.0);
+        return Ok(values);
     }
     match (parse_dml_unit(from), parse_dml_unit(to)) {
-        (Ok(a), Ok(b)) if a.dim == b.dim => Ok(a.factor / b.factor),
+        (Ok(a), Ok(b)) if a.dim == b.dim => Ok(values.iter().map(|x| x * (a.factor / b.factor)).collect()),
         _ => Err(ctx.err(
             n,
             format!("{what} is in '{from}' and its variable in '{to}', which aloft cannot convert between"),
@@ -800,7 +793,7 @@ fn unit_factor(ctx: &Ctx, n: Node, what: &str, from: &str, to: &str) -> Result<f
 fn compile_function(
     ctx: &Ctx,
     f: Node,
-    breakpoints: &HashMap<String, (Vec<f64>, String)>,
+    breakpoints: &HashMap<String, (Vec<f64>, Node)>,
     gridded: &HashMap<String, Node>,
     vars: &[Variable],
 ) -> Result<Table> {
@@ -858,27 +851,11 @@ fn compile_function(
         }
         let bp = numbers(ctx, pts[0])?;
         check_breakpoints(ctx, pts[0], fname, &bp)?;
-        let axis = axis_from(ctx, pts[0], bp)?;
-        let units = |n: Node| n.attribute("units").unwrap_or("").trim().to_string();
-        let k = unit_factor(
-            ctx,
-            pts[0],
-            &format!("independentVarPts of function {fname}"),
-            &units(pts[0]),
-            &vars[axis.input].units,
-        )?;
-        let axis = Axis {
-            breakpoints: axis.breakpoints.iter().map(|x| x * k).collect(),
-            ..axis
-        };
-        let k = unit_factor(
-            ctx,
-            dep,
-            &format!("dependentVarPts of function {fname}"),
-            &units(dep),
-            &vars[output].units,
-        )?;
-        let data: Vec<f64> = numbers(ctx, dep)?.iter().map(|x| x * k).collect();
+        let mut axis = axis_from(ctx, pts[0], bp)?;
+        let what = format!("independentVarPts of function {fname}");
+        axis.breakpoints = converted(ctx, pts[0], &what, axis.breakpoints, &vars[axis.input].units)?;
+        let what = format!("dependentVarPts of function {fname}");
+        let data = converted(ctx, dep, &what, numbers(ctx, dep)?, &vars[output].units)?;
         (vec![axis], data, dep)
     } else {
         let defn = defn.ok_or_else(|| ctx.err(f, format!("function {fname} has no functionDefn")))?;
@@ -947,30 +924,16 @@ fn compile_function(
         }
         let mut axes = Vec::new();
         for (r, (b, id)) in refs.iter().zip(&bp_ids) {
-            let (bp, units) = breakpoints
+            let (bp, def) = breakpoints
                 .get(*id)
                 .ok_or_else(|| ctx.err(*b, format!("bpRef {id}: no breakpointDef has that bpID")))?;
-            let axis = axis_from(ctx, *r, bp.clone())?;
-            let k = unit_factor(
-                ctx,
-                *b,
-                &format!("breakpointDef {id}"),
-                units,
-                &vars[axis.input].units,
-            )?;
-            axes.push(Axis {
-                breakpoints: axis.breakpoints.iter().map(|x| x * k).collect(),
-                ..axis
-            });
+            let mut axis = axis_from(ctx, *r, bp.clone())?;
+            let what = format!("breakpointDef {id}");
+            axis.breakpoints = converted(ctx, *def, &what, axis.breakpoints, &vars[axis.input].units)?;
+            axes.push(axis);
         }
-        let k = unit_factor(
-            ctx,
-            table,
-            &format!("the table of function {fname}"),
-            table.attribute("units").unwrap_or("").trim(),
-            &vars[output].units,
-        )?;
-        let data: Vec<f64> = numbers(ctx, data_node)?.iter().map(|x| x * k).collect();
+        let what = format!("the table of function {fname}");
+        let data = converted(ctx, table, &what, numbers(ctx, data_node)?, &vars[output].units)?;
         (axes, data, data_node)
     };
     if axes.is_empty() || axes.len() > MAX_DIMS {
@@ -1530,6 +1493,12 @@ mod tests {
         let err = |body: &str| model(body).unwrap_err().to_string();
         // One of each: a second calculation, math, bpVals, dataTable, table or definition.
         let calc = |inner: &str| format!("<variableDef varID=\"a\" units=\"nd\">{inner}</variableDef>");
+        // The error of a variable calculated as `expr`.
+        let math_err = |expr: &str| {
+            err(&calc(&format!(
+                "<calculation><math {MATH}>{expr}</math></calculation>"
+            )))
+        };
         let one = format!("<calculation><math {MATH}><cn>1</cn></math></calculation>");
         let e = err(&calc(&format!("{one}{one}")));
         assert!(e.contains("a second <calculation> in <variableDef>"), "{e}");
@@ -1575,24 +1544,16 @@ mod tests {
             "{e}"
         );
         // Numbers and names in MathML: nothing but their text.
-        let e = err(&calc(&format!(
-            "<calculation><math {MATH}><cn>2<b>9</b></cn></math></calculation>"
-        )));
+        let e = math_err("<cn>2<b>9</b></cn>");
         assert!(e.contains("<cn> holds a number"), "{e}");
-        let e = err(&calc(&format!(
-            "<calculation><math {MATH}><cn type=\"integer\">1.5</cn></math></calculation>"
-        )));
+        let e = math_err("<cn type=\"integer\">1.5</cn>");
         assert!(
             e.contains("<cn type=\"integer\">1.5</cn> is not an integer"),
             "{e}"
         );
-        let e = err(&calc(&format!(
-            "<calculation><math {MATH}><cn type=\"rational\">1<sep/>0</cn></math></calculation>"
-        )));
+        let e = math_err("<cn type=\"rational\">1<sep/>0</cn>");
         assert!(e.contains("is not a finite number"), "{e}");
-        let e = err(&calc(&format!(
-            "<calculation><math {MATH}><apply><csymbol definitionURL=\"http://example.org/#hypot\">atan2</csymbol><cn>1</cn><cn>1</cn></apply></math></calculation>"
-        )));
+        let e = math_err("<apply><csymbol definitionURL=\"http://example.org/#hypot\">atan2</csymbol><cn>1</cn><cn>1</cn></apply>");
         assert!(e.contains("unsupported csymbol 'atan2'"), "{e}");
         // Two outputs of one name.
         let e = err("<variableDef varID=\"a\" name=\"q\" units=\"nd\" initialValue=\"1\"><isOutput/></variableDef>\n\

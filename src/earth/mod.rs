@@ -23,8 +23,9 @@ pub const WGS84_J2: f64 = 1.082_629_82e-3;
 /// Radius of the round planet of NESC cases 4 and 5, m (20 902 254.53 ft).
 pub const ROUND_EARTH_R: f64 = 6_371_007.180_9;
 
-/// The exact power of two (2⁻²²) by which [`Ellipsoid::local_vertical`] scales coordinates,
-/// so that an Earth radius is about 1.5 in its homogeneous iteration.
+/// The exact power of two (2⁻²²) by which Bowring's homogeneous iteration (under
+/// [`Ellipsoid::local_vertical`] and [`Ellipsoid::height`]) scales coordinates, so that an
+/// Earth radius is about 1.5.
 const SCALE: f64 = 1.0 / 4_194_304.0;
 
 /// Geodetic coordinates. Angles in radians, height in metres above the reference surface.
@@ -212,9 +213,10 @@ impl Ellipsoid {
     /// `tan φ = (z + e'² b sin³β) / (ρ − e² a cos³β)`), from `tan β = a z / (b ρ)`, in
     /// homogeneous form (each normalisation but the last a cube of the norm instead of two
     /// divisions): five square roots and six divisions, two of them the ellipsoid's b/a and
-    /// e'², the same for every point. Away from the centre this agrees with [`Ellipsoid::to_geodetic`] to 1e-8 m in height and 1e-15
-    /// in the sines (`tests/geodesy.rs` checks both from −5 km to 2000 km, poles included),
-    /// at a third of the cost.
+    /// e'², the same for every point. Away from the centre this agrees with
+    /// [`Ellipsoid::to_geodetic`] to 1e-8 m in height and 1e-15 in the sines
+    /// (`tests/geodesy.rs` checks both from −5 km to 2000 km, poles included), at a third of
+    /// the cost.
     #[must_use]
     #[inline]
     pub fn local_vertical(&self, p: DVec3) -> LocalVertical {

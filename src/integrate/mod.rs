@@ -75,9 +75,9 @@ impl Rk4 {
     /// stage vectors and a copy of its state on the stack, at fixed offsets from the frames the
     /// derivative runs in, and needs no heap scratch. On the heap their addresses relative to
     /// the stack depend on where the process's stack lands, and the native sphere's speed
-    /// followed that (a third slower at five of eight stack offsets, fast at all 32 measured
-    /// after this change; BENCHMARKS.md says how far that was established). The arithmetic,
-    /// and so every result, is the same either way.
+    /// followed that (a third slower at five of eight stack offsets with them on the heap,
+    /// fast at all 32 measured with them here; BENCHMARKS.md says how far that goes). The
+    /// arithmetic, and so every result, is the same either way.
     pub fn step<S: OdeSystem + ?Sized>(&mut self, sys: &mut S, t: f64, h: f64, x: &[f64], out: &mut [f64]) {
         let n = x.len();
         if n <= STACK_STATES {

@@ -156,15 +156,23 @@ impl Batch {
     /// `Ok` when a flat buffer of `len` values holds `per` values for each simulation; else
     /// the error, starting with `what`.
     fn check_len(&self, what: &str, per: usize, len: usize) -> Result<()> {
+        match self.len_mismatch(what, per, len) {
+            None => Ok(()),
+            Some(m) => Err(Error::Simulation(m)),
+        }
+    }
+
+    /// What is wrong with a flat buffer of `len` values that should hold `per` values for
+    /// each simulation, starting with `what`; `None` when nothing is (the JS buffers are
+    /// checked with it too, before they are copied).
+    pub(crate) fn len_mismatch(&self, what: &str, per: usize, len: usize) -> Option<String> {
         let n = self.sims.len();
-        if len == per * n {
-            Ok(())
-        } else {
-            Err(Error::Simulation(format!(
+        (len != per * n).then(|| {
+            format!(
                 "{what}: expected {} values ({n} simulations × {per}), got {len}",
                 per * n
-            )))
-        }
+            )
+        })
     }
 
     /// Write every simulation's current controls into `out` (see the layout): its inputs as

@@ -394,9 +394,10 @@ impl Simulation {
     /// Continue from a [`Simulation::snapshot`] of a run of the same scenario (the same
     /// [`FINGERPRINTED`] parts; its name, recording, initial conditions, trim and duration may
     /// differ, though the default ground contact of a run that starts above the ground is a
-    /// stop condition that one starting on it has not): the state, the inputs, the external loads, the stop and the integrator's state
-    /// are those of the snapshot; the recording starts again with the restored state as its
-    /// first sample (as after [`Simulation::set_recording`]). What the simulation started from
+    /// stop condition that one starting on it has not): the state, the inputs, the external
+    /// loads, the stop and the integrator's state are those of the snapshot; the recording
+    /// starts again with the restored state as its first sample (as after
+    /// [`Simulation::set_recording`]). What the simulation started from
     /// ([`Simulation::trim`], [`Simulation::initial_conditions`], where [`Simulation::reset`]
     /// goes) stays its own.
     ///

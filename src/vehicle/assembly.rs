@@ -276,7 +276,7 @@ impl Sinks {
             format!("{} ({}, line {} of {})", v.id, v.name, v.line, inst.label)
         };
         let c = &self.coefficient;
-        let twice = |what: String, a: &Option<Sink>, b: &Option<Sink>| -> Result<()> {
+        let twice = |what: &str, a: &Option<Sink>, b: &Option<Sink>| -> Result<()> {
             match (a, b) {
                 (Some(a), Some(b)) => Err(Error::scenario(
                     format!("{path}.models"),
@@ -290,28 +290,18 @@ impl Sinks {
                 _ => Ok(()),
             }
         };
-        for k in [0, 2] {
-            for wind in [6, 7] {
-                twice(
-                    format!("aerodynamic force along body {}", AXIS[k]),
-                    &c[k],
-                    &c[wind],
-                )?;
-                twice(
-                    format!("aerodynamic force along body {}", AXIS[k]),
-                    &self.aero_force[k],
-                    &c[wind],
-                )?;
-            }
-        }
         for k in 0..3 {
+            let force = format!("aerodynamic force along body {}", AXIS[k]);
+            twice(&force, &c[k], &self.aero_force[k])?;
+            // Lift and drag (wind axes) act along body X and Z.
+            if k != 1 {
+                for wind in [&c[6], &c[7]] {
+                    twice(&force, &c[k], wind)?;
+                    twice(&force, &self.aero_force[k], wind)?;
+                }
+            }
             twice(
-                format!("aerodynamic force along body {}", AXIS[k]),
-                &c[k],
-                &self.aero_force[k],
-            )?;
-            twice(
-                format!("aerodynamic {} moment", MOMENT[k]),
+                &format!("aerodynamic {} moment", MOMENT[k]),
                 &c[3 + k],
                 &self.aero_moment[k],
             )?;

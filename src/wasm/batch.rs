@@ -33,16 +33,12 @@ impl JsBatch {
     }
 
     /// `Ok` when a JS array of `len` values is exactly the length of `per` values for each
-    /// simulation.
+    /// simulation (checked before it is copied: the copies need equal lengths).
     fn check_len(&self, what: &str, per: usize, len: u32) -> Result<(), JsError> {
-        let want = self.inner.len() * per;
-        if len as usize == want {
-            return Ok(());
+        match self.inner.len_mismatch(what, per, len as usize) {
+            None => Ok(()),
+            Some(m) => Err(JsError::new(&m)),
         }
-        Err(JsError::new(&format!(
-            "{what}: expected {want} values ({} simulations × {per}), got {len}",
-            self.inner.len(),
-        )))
     }
 
     fn index(&self, i: JsValue, what: &str) -> Result<usize, JsError> {

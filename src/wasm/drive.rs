@@ -166,8 +166,9 @@ impl JsSimulation {
     /// output step, events and stop conditions (name, recording, initial conditions, trim and
     /// duration may differ; but a scenario that starts above the ground stops there by
     /// default, unless its `stop.ground` says otherwise, and one that starts on it does not,
-    /// so their stop conditions differ). The recording starts again with the restored state as its first
-    /// sample; `trimResult`, `reset()` and the initial conditions stay this simulation's own.
+    /// so their stop conditions differ). The recording starts again with the restored state
+    /// as its first sample; `trimResult`, `reset()` and the initial conditions stay this
+    /// simulation's own.
     /// Damaged bytes, another format version or another scenario (the message names the
     /// parts that differ) are refused, and nothing changes.
     pub fn restore(

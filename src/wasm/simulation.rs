@@ -249,7 +249,8 @@ impl JsSimulation {
 
     /// Advance to time `t` (s), or until the run stops; errors as `step`, and a `t` before
     /// the current time throws (nothing changes). With RK4 the run ends on the first step
-    /// time at or after `t` (within 1e-9 of a step): `runUntil(0.024)` at a 0.01 s step ends
+    /// time at or after `t` (within rounding: 1e-9 of a step, or 1e-12 of the step count where
+    /// that is more): `runUntil(0.024)` at a 0.01 s step ends
     /// at 0.03; with Dormand-Prince exactly at `t`.
     #[wasm_bindgen(js_name = runUntil)]
     pub fn run_until(
