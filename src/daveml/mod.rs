@@ -22,8 +22,10 @@
 //!
 //! What is not (an error naming the element and its line, never a silent zero):
 //! `ungriddedTableDef` (no NESC model uses one, and DAVE-ML leaves its interpolation to the
-//! implementer), spline interpolation, MathML elements other than the ones above. Metadata
-//! (`fileHeader`, `description`, `provenance`, `uncertainty`) is skipped.
+//! implementer), spline interpolation, MathML elements other than the ones above, text
+//! where no element reads text. Metadata (`fileHeader`, `description`, `provenance`,
+//! `uncertainty`) is skipped. A top-level `griddedTableDef` that no function uses is still
+//! checked (breakpoint sets, numbers, size).
 
 mod expr;
 mod table;
@@ -351,6 +353,7 @@ impl Model {
         // Each breakpoint set with its breakpointDef (whose units it is written in).
         let mut breakpoints: HashMap<String, (Vec<f64>, Node)> = HashMap::new();
         let mut gridded: HashMap<String, Node> = HashMap::new();
+        let mut gridded_used = std::collections::HashSet::new();
         let mut functions = Vec::new();
         let mut check = Vec::new();
         for n in elements(root) {
@@ -499,6 +502,26 @@ impl Model {
                 vars[i].kind = Kind::Calculation;
             }
         }
+        for f in &functions {
+            for r in f
+                .descendants()
+                .filter(|r| r.is_element() && name(*r) == "griddedTableRef")
+            {
+                if let Some(id) = r.attribute("gtID") {
+                    gridded_used.insert(id);
+                }
+            }
+        }
+        // In file order, so that of two faulty tables the first is the one named.
+        let mut unused: Vec<Node> = gridded
+            .iter()
+            .filter(|(id, _)| !gridded_used.contains(id.as_str()))
+            .map(|(_, t)| *t)
+            .collect();
+        unused.sort_by_key(|t| t.range().start);
+        for table in unused {
+            check_unused_table(&ctx, table, &breakpoints)?;
+        }
         let mut tables = Vec::new();
         let mut table_of = vec![None; vars.len()];
         for f in &functions {
@@ -559,6 +582,8 @@ impl Model {
                 }
             }
         }
+        // Last, so that text inside an element the reader refuses is reported as that.
+        check_stray_text(&ctx, root)?;
         Ok(model)
     }
 
@@ -887,31 +912,7 @@ fn compile_function(
             }
         }
         let table = table.ok_or_else(|| ctx.err(defn, format!("function {fname} defines no table")))?;
-        let mut bp_ids = Vec::new();
-        let mut data_node = None;
-        for c in elements(table) {
-            match name(c) {
-                "breakpointRefs" => {
-                    for b in elements(c) {
-                        if name(b) != "bpRef" {
-                            return Err(
-                                ctx.err(b, format!("<{}> in breakpointRefs (expected bpRef)", name(b)))
-                            );
-                        }
-                        known_attributes(ctx, b, &["bpID"])?;
-                        bp_ids.push((b, required(ctx, b, "bpID")?));
-                    }
-                }
-                "dataTable" => {
-                    if data_node.replace(c).is_some() {
-                        return Err(ctx.err(c, "a second <dataTable> in griddedTableDef (it takes one)"));
-                    }
-                }
-                _ if is_metadata(c) => {}
-                other => return Err(ctx.err(c, format!("unsupported element <{other}> in griddedTableDef"))),
-            }
-        }
-        let data_node = data_node.ok_or_else(|| ctx.err(table, "griddedTableDef has no dataTable"))?;
+        let (bp_ids, data_node) = gridded_body(ctx, table)?;
         if bp_ids.len() != refs.len() {
             return Err(ctx.err(
                 f,
@@ -970,6 +971,133 @@ fn compile_function(
         ));
     }
     Ok(Table::new(axes, data, output))
+}
+
+/// The breakpoint references (each with its `bpRef`) and the `dataTable` of a
+/// griddedTableDef, in order; anything else in it but metadata is an error.
+fn gridded_body<'a, 'i>(
+    ctx: &Ctx,
+    table: Node<'a, 'i>,
+) -> Result<(Vec<(Node<'a, 'i>, &'a str)>, Node<'a, 'i>)> {
+    let mut bp_ids = Vec::new();
+    let mut data_node = None;
+    for c in elements(table) {
+        match name(c) {
+            "breakpointRefs" => {
+                for b in elements(c) {
+                    if name(b) != "bpRef" {
+                        return Err(ctx.err(b, format!("<{}> in breakpointRefs (expected bpRef)", name(b))));
+                    }
+                    known_attributes(ctx, b, &["bpID"])?;
+                    bp_ids.push((b, required(ctx, b, "bpID")?));
+                }
+            }
+            "dataTable" => {
+                if data_node.replace(c).is_some() {
+                    return Err(ctx.err(c, "a second <dataTable> in griddedTableDef (it takes one)"));
+                }
+            }
+            _ if is_metadata(c) => {}
+            other => return Err(ctx.err(c, format!("unsupported element <{other}> in griddedTableDef"))),
+        }
+    }
+    let data_node = data_node.ok_or_else(|| ctx.err(table, "griddedTableDef has no dataTable"))?;
+    Ok((bp_ids, data_node))
+}
+
+/// Check a top-level griddedTableDef that no function uses as thoroughly as one that is used,
+/// short of its units (which the variable it would give decides): its breakpoint sets exist,
+/// its values are numbers, and there are as many as its breakpoints need. A mistake in it
+/// would otherwise go unseen until a function refers to it.
+fn check_unused_table(ctx: &Ctx, table: Node, breakpoints: &HashMap<String, (Vec<f64>, Node)>) -> Result<()> {
+    let id = table.attribute("gtID").unwrap_or("(no gtID)");
+    let (bp_ids, data_node) = gridded_body(ctx, table)?;
+    let mut expected = 1usize;
+    let mut shape = Vec::new();
+    for (b, bp) in &bp_ids {
+        let (values, _) = breakpoints
+            .get(*bp)
+            .ok_or_else(|| ctx.err(*b, format!("bpRef {bp}: no breakpointDef has that bpID")))?;
+        shape.push(values.len().to_string());
+        expected = expected.checked_mul(values.len()).ok_or_else(|| {
+            ctx.err(
+                table,
+                format!("griddedTableDef {id}: its breakpoints make a table larger than can be addressed"),
+            )
+        })?;
+    }
+    if bp_ids.is_empty() || bp_ids.len() > MAX_DIMS {
+        return Err(ctx.err(
+            table,
+            format!(
+                "griddedTableDef {id} has {} breakpoint sets (1 to {MAX_DIMS} supported)",
+                bp_ids.len()
+            ),
+        ));
+    }
+    let n = numbers(ctx, data_node)?.len();
+    if n != expected {
+        return Err(ctx.err(
+            data_node,
+            format!(
+                "griddedTableDef {id}: the table has {n} values, its breakpoints ({}) need {expected}",
+                shape.join(" x ")
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Elements whose text is their content; text anywhere else (outside metadata and the file
+/// header) would be dropped, so it is an error.
+const TEXT_ELEMENTS: &[&str] = &[
+    "bpVals",
+    "dataTable",
+    "independentVarPts",
+    "dependentVarPts",
+    "cn",
+    "ci",
+    "csymbol",
+    "signalName",
+    "signalID",
+    "signalUnits",
+    "signalValue",
+    "varID",
+    "tol",
+];
+
+/// Refuse text that no element of DAVE-ML reads (`<DAVEfunc>3.5<variableDef …` or a value
+/// written straight into a `<variableDef>`): reading past it would lose what its author
+/// meant.
+fn check_stray_text(ctx: &Ctx, root: Node) -> Result<()> {
+    for t in root.descendants().filter(|n| n.is_text()) {
+        let raw = t.text().unwrap_or("");
+        let text = raw.trim();
+        if text.is_empty() {
+            continue;
+        }
+        let Some(parent) = t.parent_element() else {
+            continue;
+        };
+        let free = TEXT_ELEMENTS.contains(&name(parent))
+            || t.ancestors()
+                .any(|a| a.is_element() && (is_metadata(a) || name(a) == "fileHeader"));
+        if !free {
+            let shown: String = text.chars().take(40).collect();
+            let more = if text.chars().count() > 40 { "…" } else { "" };
+            // The line of the text itself, not of the whitespace before it.
+            let at = t.range().start + (raw.len() - raw.trim_start().len());
+            return Err(Error::Model {
+                file: ctx.source.clone(),
+                line: line_of(ctx.text, at),
+                message: format!(
+                    "text \"{shown}{more}\" in <{}>, which holds no text (it would be ignored)",
+                    name(parent)
+                ),
+            });
+        }
+    }
+    Ok(())
 }
 
 /// Topological order of the computed variables (file order among independent ones).
@@ -1473,6 +1601,65 @@ mod tests {
         assert!(e.starts_with("cut.dml: line 1: not well-formed XML"), "{e}");
         let e = Model::parse("<html/>", "x.dml").unwrap_err().to_string();
         assert!(e.contains("the root element is <html>"), "{e}");
+    }
+
+    #[test]
+    fn a_table_no_function_uses_is_checked_as_if_one_did() {
+        let err = |body: &str| model(body).unwrap_err().to_string();
+        let bp = "<breakpointDef bpID=\"B\"><bpVals>0 1 2</bpVals></breakpointDef>\n";
+        let table = |refs: &str, data: &str| {
+            format!("{bp}<griddedTableDef gtID=\"T\"><breakpointRefs>{refs}</breakpointRefs>\n<dataTable>{data}</dataTable></griddedTableDef>")
+        };
+        assert!(model(&table("<bpRef bpID=\"B\"/>", "1 2 3")).is_ok());
+        let e = err(&table("<bpRef bpID=\"B\"/>", "1 2"));
+        assert!(
+            e.contains("line 5: griddedTableDef T: the table has 2 values, its breakpoints (3) need 3"),
+            "{e}"
+        );
+        let e = err(&table("<bpRef bpID=\"B\"/><bpRef bpID=\"B\"/>", "1 2 3"));
+        assert!(e.contains("its breakpoints (3 x 3) need 9"), "{e}");
+        let e = err(&table("<bpRef bpID=\"C\"/>", "1 2 3"));
+        assert!(
+            e.contains("line 4: bpRef C: no breakpointDef has that bpID"),
+            "{e}"
+        );
+        let e = err(&table("<bpRef bpID=\"B\"/>", "1 x 3"));
+        assert!(e.contains("line 5") && e.contains("'x'"), "{e}");
+        let e = err(&table("", ""));
+        assert!(e.contains("griddedTableDef T has 0 breakpoint sets"), "{e}");
+        let e = err(&format!("{bp}<griddedTableDef gtID=\"T\"><breakpointRefs><bpRef bpID=\"B\"/></breakpointRefs></griddedTableDef>"));
+        assert!(e.contains("griddedTableDef has no dataTable"), "{e}");
+        // Of two faulty tables the first in the file is named, whatever the hashing.
+        let e = err(&format!(
+            "{bp}<griddedTableDef gtID=\"Z\"><breakpointRefs><bpRef bpID=\"B\"/></breakpointRefs><dataTable>1</dataTable></griddedTableDef>\n\
+             <griddedTableDef gtID=\"A\"><breakpointRefs><bpRef bpID=\"B\"/></breakpointRefs><dataTable>1</dataTable></griddedTableDef>"
+        ));
+        assert!(e.contains("griddedTableDef Z:"), "{e}");
+    }
+
+    #[test]
+    fn text_no_element_reads_is_refused() {
+        let err = |body: &str| model(body).unwrap_err().to_string();
+        let e = err("3.5\n<variableDef varID=\"a\" units=\"nd\" initialValue=\"1\"/>");
+        assert!(
+            e.contains("line 3: text \"3.5\" in <DAVEfunc>, which holds no text"),
+            "{e}"
+        );
+        let e = err("<variableDef varID=\"a\" units=\"nd\">\n2.0</variableDef>");
+        assert!(e.contains("line 4: text \"2.0\" in <variableDef>"), "{e}");
+        let e = err(&format!("<variableDef varID=\"a\" units=\"nd\"><calculation><math {MATH}><apply>x<plus/><cn>1</cn><cn>2</cn></apply></math></calculation></variableDef>"));
+        assert!(e.contains("text \"x\" in <apply>"), "{e}");
+        let long = "y".repeat(60);
+        let e = err(&format!(
+            "<variableDef varID=\"a\" units=\"nd\" initialValue=\"1\">{long}</variableDef>"
+        ));
+        assert!(e.contains(&format!("text \"{}…\"", "y".repeat(40))), "{e}");
+        // Text is content in values, tokens, metadata and the file header.
+        assert!(model(
+            "<fileHeader><author name=\"A\"><address>1 Main St</address></author><fileVersion>2</fileVersion></fileHeader>\n\
+             <variableDef varID=\"a\" units=\"nd\" initialValue=\"1\"><description>free <b>text</b></description></variableDef>"
+        )
+        .is_ok());
     }
 
     /// A table of `y` against `x` (`x` in `xunits`), with `extra` inside the
