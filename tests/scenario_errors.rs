@@ -720,6 +720,58 @@ fn there_is_no_air_below_minus_5_km() {
     assert_eq!(*sim.recorder().time().last().unwrap(), stop.time);
 }
 
+#[test]
+fn a_model_that_stops_being_finite_inside_a_step_is_named() {
+    // Case 9's cannonball with a drag coefficient defined only above 1300 ft/s (a piecewise
+    // with no otherwise: NaN below). The launch at 1414 ft/s slows through 1300 ft/s within a
+    // few seconds; a stage of that step is below it before the step's start is, so the
+    // variable is found by replaying the step, and named with the stage's time.
+    let nasa = std::fs::read_to_string(support::nesc_dir().join("All_models/cannonball_aero.dml")).unwrap();
+    let math = "<math xmlns=\"http://www.w3.org/1998/Math/MathML\"><piecewise><piece><cn>0.1</cn>\
+        <apply><gt/><ci>VT</ci><cn>1300</cn></apply></piece></piecewise></math>";
+    let edited = nasa.replacen(
+        "<variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\" initialValue=\"0.1\">",
+        &format!(
+            "<variableDef name=\"trueAirspeed\" varID=\"VT\" units=\"ft_s\"><isInput/></variableDef>\n\
+             <variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\"><calculation>{math}</calculation>"
+        ),
+        1,
+    );
+    assert_ne!(edited, nasa);
+    let nasa_files = support::models();
+    let files = move |r: &str| {
+        if r == "gap.dml" {
+            Ok(edited.clone())
+        } else {
+            aloft::scenario::Files::read(&nasa_files, r)
+        }
+    };
+    let mut v = base();
+    v["vehicle"]["models"][1]["dml"] = "gap.dml".into();
+    let mut sim = Simulation::new(Scenario::from_value(&v, &files).unwrap()).unwrap();
+    let e = sim.run().unwrap_err().to_string();
+    let t = sim.time();
+    assert!(t > 0.5 && t < 30.0, "{e}");
+    assert!(
+        e.contains("the vehicle model is not finite at gap.dml variable CD (totalCoefficientOfDrag, line")
+            && e.contains(", in the step's stage at t = "),
+        "{e}"
+    );
+    // The stage is inside the step after the last good state.
+    let at: f64 = e
+        .rsplit("stage at t = ")
+        .next()
+        .unwrap()
+        .split(" s")
+        .next()
+        .unwrap()
+        .parse()
+        .expect(&e);
+    assert!(at > t && at <= t + 0.01, "stage at {at} s, kept to {t} s: {e}");
+    // Replaying changed nothing: the state is the one the run kept.
+    assert!(sim.state_vector().iter().all(|x| x.is_finite()));
+}
+
 /// The error of reading case 9 with NASA's cannonball_aero.dml edited by `edit` as its
 /// aerodynamics.
 fn edited_aero_error(edit: impl Fn(&str) -> String) -> String {

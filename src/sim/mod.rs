@@ -845,12 +845,54 @@ impl Simulation {
     /// if the vehicle can name one.
     fn non_finite(&mut self, what: String) -> Error {
         let mut message = what;
-        // Evaluate at the last good state to see whether a model variable is at fault there.
+        // Evaluate at the last good state to see whether a model variable is at fault there;
+        // if none is, the fault is at a state the step passed through: an RK4 step is replayed
+        // (the same arithmetic, so the same stages) watching each stage.
         let _ = self.model.outputs(self.t, &self.x);
         if let Some(fault) = self.model.vehicle.fault() {
             message.push_str(&format!("; the vehicle model is not finite at {fault}"));
+        } else if let Some((t, fault)) = self.fault_in_rk4_step() {
+            message.push_str(&format!(
+                "; the vehicle model is not finite at {fault}, in the step's stage at t = {t} s"
+            ));
         }
         self.stop_now(StopReason::NonFinite, message)
+    }
+
+    /// The first model fault ([`crate::vehicle::Vehicle::fault`]) met by the stages of the RK4
+    /// step from the current state, with the stage's time; `None` for Dormand–Prince (whose
+    /// failing attempts shrink towards the current state, where the caller has looked) or
+    /// when no stage has one. Changes only the model's caches.
+    fn fault_in_rk4_step(&mut self) -> Option<(f64, String)> {
+        struct Watch<'a> {
+            model: &'a mut Model,
+            fault: Option<(f64, String)>,
+        }
+        impl crate::integrate::OdeSystem for Watch<'_> {
+            fn dim(&self) -> usize {
+                self.model.dim()
+            }
+            fn derivative(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
+                self.model.derivative(t, x, dx);
+                if self.fault.is_none() {
+                    self.fault = self.model.vehicle.fault().map(|f| (t, f));
+                }
+            }
+            fn project(&self, x: &mut [f64]) {
+                self.model.project(x);
+            }
+        }
+        let Stepper::Rk4 { h, .. } = &self.stepper else {
+            return None;
+        };
+        let h = *h;
+        let mut watch = Watch {
+            model: &mut self.model,
+            fault: None,
+        };
+        let mut out = vec![0.0; self.x.len()];
+        Rk4::new(self.x.len()).step(&mut watch, self.t, h, &self.x, &mut out);
+        watch.fault
     }
 
     /// The stop conditions' values at state `x` and time `t` into `probe_scratch`. Each

@@ -532,11 +532,79 @@ impl Simulation {
         // The restored state is the new history's first sample, as after `set_recording`
         // (the output count stays the run's: the next output is the first after it). A
         // recording that is on holds at least its first sample, and clearing keeps that
-        // memory, so this allocates nothing; a pending sample is recorded as it would be.
-        if self.recorder.is_on() && !self.pending_sample {
+        // memory, so this allocates nothing. A pending sample is the sample of this same
+        // state, so it is this one, counted as the run would have counted it: as an output
+        // of a run that goes on, not at all at a stop (whose final sample is outside the
+        // output grid). A stopped run never records it later, so it has to be recorded here.
+        if self.recorder.is_on() {
             let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
-            let _ = self.recorder.push(&o, &self.model.vehicle);
+            if self.recorder.push(&o, &self.model.vehicle).is_ok() && self.pending_sample {
+                self.pending_sample = false;
+                if self.stopped.is_none() {
+                    self.next_output += 1;
+                }
+            }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::scenario::{NoFiles, RecordSpec};
+    use crate::sim::Simulation;
+
+    /// NASA's cannonball (CD 0.1) written out, dropped from 100 ft: it stops on the ground.
+    const DROPPED: &str = r#"{
+      "planet": "wgs84",
+      "vehicle": { "mass": "1 slug", "inertia": { "ixx": "3.6 slug*ft2", "iyy": "3.6 slug*ft2", "izz": "3.6 slug*ft2" },
+                   "aero": { "model": "constant", "reference_area": "0.1963495 ft2", "span": "0.5 ft",
+                             "chord": "0.5 ft", "coefficients": { "CD": 0.1 } } },
+      "initial": { "latitude": "0 deg", "longitude": "0 deg", "altitude": "100 ft" },
+      "integrator": { "method": "rk4", "step": "0.01 s" },
+      "duration": "30 s", "output_step": "0.1 s"
+    }"#;
+
+    #[test]
+    fn a_pending_sample_is_recorded_by_the_restore_as_the_run_would_have() {
+        let new = || Simulation::from_json(DROPPED, &NoFiles).unwrap();
+        // Stopped on the ground with its final sample pending (memory ran out for it): the
+        // restored history is that sample, and the output count stays the stop's.
+        let mut stopped = new();
+        stopped.run().unwrap();
+        assert!(stopped.stop().is_some());
+        let final_time = *stopped.recorder().time().last().unwrap();
+        stopped.pending_sample = true;
+        let bytes = stopped.snapshot();
+        let mut restored = new();
+        restored.restore(&bytes).unwrap();
+        assert_eq!(restored.recorder().time(), &[final_time]);
+        assert!(!restored.pending_sample);
+        assert_eq!(restored.next_output, stopped.next_output);
+
+        // Going on, pending at an output time: recorded at the restore and counted as that
+        // output, so the run goes on to the same history as one that never ran short.
+        let mut fresh = new();
+        fresh.run_until(1.0).unwrap();
+        let mut short = new();
+        short.run_until(1.0).unwrap();
+        short.next_output -= 1;
+        short.pending_sample = true;
+        let bytes = short.snapshot();
+        let mut a = new();
+        a.restore(&bytes).unwrap();
+        assert!(!a.pending_sample);
+        assert_eq!(a.next_output, fresh.next_output);
+        let mut b = new();
+        b.restore(&fresh.snapshot()).unwrap();
+        a.run().unwrap();
+        b.run().unwrap();
+        assert_eq!(a.recorder().digest(), b.recorder().digest());
+
+        // With recording off nothing is recorded, and the sample stays pending.
+        let mut off = new();
+        off.set_recording(&RecordSpec::Off).unwrap();
+        off.restore(&bytes).unwrap();
+        assert!(off.pending_sample);
     }
 }
