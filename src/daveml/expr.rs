@@ -1,5 +1,7 @@
 //! MathML-2 content markup, as DAVE-ML's `<calculation>` uses it, compiled to expressions
-//! over variable indices. Evaluation is a walk of the tree: no allocation, no name lookup.
+//! over variable indices, then to flat [`Program`]s. Evaluation is a loop over a program (or,
+//! for an expression too deep for the program's stack, a walk of the tree): no allocation, no
+//! name lookup.
 
 use roxmltree::Node;
 
@@ -111,60 +113,66 @@ fn holds(x: f64) -> bool {
     x != 0.0 && !x.is_nan()
 }
 
+/// A one-argument function of the MathML set.
+#[inline]
+fn f1(op: F1, x: f64) -> f64 {
+    match op {
+        F1::Neg => -x,
+        F1::Abs => x.abs(),
+        F1::Sin => f::sin(x),
+        F1::Cos => f::cos(x),
+        F1::Tan => f::tan(x),
+        F1::Asin => f::asin(x),
+        F1::Acos => libm::acos(x),
+        F1::Atan => f::atan(x),
+        F1::Sinh => libm::sinh(x),
+        F1::Cosh => libm::cosh(x),
+        F1::Tanh => libm::tanh(x),
+        F1::Exp => f::exp(x),
+        F1::Ln => f::log(x),
+        F1::Log10 => libm::log10(x),
+        F1::Sqrt => f::sqrt(x),
+        F1::Floor => libm::floor(x),
+        F1::Ceil => libm::ceil(x),
+        F1::Not => logic(x.is_nan(), || !holds(x)),
+    }
+}
+
+/// A two-argument function or relation of the MathML set.
+#[inline]
+fn f2(op: F2, x: f64, y: f64) -> f64 {
+    let unknown = x.is_nan() || y.is_nan();
+    match op {
+        F2::Sub => x - y,
+        F2::Div => x / y,
+        F2::Pow => f::pow(x, y),
+        F2::Atan2 => f::atan2(x, y),
+        F2::Rem => libm::fmod(x, y),
+        F2::Quotient => libm::trunc(x / y),
+        // (log base, argument) as MathML writes `<log/><logbase>b</logbase> x`.
+        F2::Log => f::log(y) / f::log(x),
+        // (degree, argument) as `<root/><degree>n</degree> x`.
+        // An odd whole degree has the real root of a negative number.
+        F2::Root if y < 0.0 && x.fract() == 0.0 && x % 2.0 != 0.0 => -f::pow(-y, 1.0 / x),
+        F2::Root => f::pow(y, 1.0 / x),
+        // A comparison with NaN is NaN, not false: a fault stays visible.
+        F2::Lt => logic(unknown, || x < y),
+        F2::Le => logic(unknown, || x <= y),
+        F2::Gt => logic(unknown, || x > y),
+        F2::Ge => logic(unknown, || x >= y),
+        F2::Eq => logic(unknown, || x == y),
+        F2::Ne => logic(unknown, || x != y),
+    }
+}
+
 impl Expr {
     /// Value, reading variables from `v`.
     pub(crate) fn eval(&self, v: &[f64]) -> f64 {
         match self {
             Self::Const(c) => *c,
             Self::Var(i) => v[*i],
-            Self::F1(op, a) => {
-                let x = a.eval(v);
-                match op {
-                    F1::Neg => -x,
-                    F1::Abs => x.abs(),
-                    F1::Sin => f::sin(x),
-                    F1::Cos => f::cos(x),
-                    F1::Tan => f::tan(x),
-                    F1::Asin => f::asin(x),
-                    F1::Acos => libm::acos(x),
-                    F1::Atan => f::atan(x),
-                    F1::Sinh => libm::sinh(x),
-                    F1::Cosh => libm::cosh(x),
-                    F1::Tanh => libm::tanh(x),
-                    F1::Exp => f::exp(x),
-                    F1::Ln => f::log(x),
-                    F1::Log10 => libm::log10(x),
-                    F1::Sqrt => f::sqrt(x),
-                    F1::Floor => libm::floor(x),
-                    F1::Ceil => libm::ceil(x),
-                    F1::Not => logic(x.is_nan(), || !holds(x)),
-                }
-            }
-            Self::F2(op, a, b) => {
-                let (x, y) = (a.eval(v), b.eval(v));
-                let unknown = x.is_nan() || y.is_nan();
-                match op {
-                    F2::Sub => x - y,
-                    F2::Div => x / y,
-                    F2::Pow => f::pow(x, y),
-                    F2::Atan2 => f::atan2(x, y),
-                    F2::Rem => libm::fmod(x, y),
-                    F2::Quotient => libm::trunc(x / y),
-                    // (log base, argument) as MathML writes `<log/><logbase>b</logbase> x`.
-                    F2::Log => f::log(y) / f::log(x),
-                    // (degree, argument) as `<root/><degree>n</degree> x`.
-                    // An odd whole degree has the real root of a negative number.
-                    F2::Root if y < 0.0 && x.fract() == 0.0 && x % 2.0 != 0.0 => -f::pow(-y, 1.0 / x),
-                    F2::Root => f::pow(y, 1.0 / x),
-                    // A comparison with NaN is NaN, not false: a fault stays visible.
-                    F2::Lt => logic(unknown, || x < y),
-                    F2::Le => logic(unknown, || x <= y),
-                    F2::Gt => logic(unknown, || x > y),
-                    F2::Ge => logic(unknown, || x >= y),
-                    F2::Eq => logic(unknown, || x == y),
-                    F2::Ne => logic(unknown, || x != y),
-                }
-            }
+            Self::F1(op, a) => f1(*op, a.eval(v)),
+            Self::F2(op, a, b) => f2(*op, a.eval(v), b.eval(v)),
             Self::Fn(op, args) => match op {
                 Fn::Add => args.iter().map(|a| a.eval(v)).sum(),
                 Fn::Mul => args.iter().map(|a| a.eval(v)).product(),
@@ -559,4 +567,418 @@ fn compile_apply(ctx: &Ctx, n: Node, depth: usize) -> Result<Expr> {
         return Err(ctx.err(n, format!("<{name}> takes no <logbase> or <degree>")));
     }
     Ok(e)
+}
+
+/// Deepest operand stack a [`Program`] may need to run on the evaluator's fixed stack; a
+/// deeper expression (nested far beyond any real model) is evaluated as its tree.
+pub(crate) const PROGRAM_STACK: usize = 32;
+
+/// One instruction of a [`Program`]: an accumulator machine (the value being computed is
+/// held in `acc`, the operands waiting for it on a stack).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Op {
+    /// Push `acc`; `acc` = the constant.
+    Const(f64),
+    /// Push `acc`; `acc` = variable `i`.
+    Var(u32),
+    /// `acc` = f(`acc`).
+    F1(F1),
+    /// `acc` = f(pop, `acc`).
+    F2(F2),
+    /// `acc` = f(`acc`, variable `i`): an [`Op::F2`] whose second operand is a variable.
+    F2V(F2, u32),
+    /// `acc` = f(`acc`, the constant).
+    F2C(F2, f64),
+    /// `acc` = `acc` + variable `i`: an [`Op::Add`] of a variable.
+    AddV(u32),
+    /// `acc` = `acc` + the constant.
+    AddC(f64),
+    /// `acc` = `acc` · variable `i`.
+    MulV(u32),
+    /// `acc` = `acc` · the constant.
+    MulC(f64),
+    /// `acc` = pop + `acc` (a running sum, in the order of the arguments).
+    Add,
+    /// `acc` = pop · `acc`.
+    Mul,
+    /// `acc` = min(pop, `acc`), NaN if either is.
+    Min,
+    /// `acc` = max(pop, `acc`), NaN if either is.
+    Max,
+    /// `acc` = the truth of `acc` (1 or 0), NaN if it is NaN: the first argument of and, or, xor.
+    Truth,
+    /// `acc` = pop (a truth) and/or/xor the truth of `acc`, NaN if either is NaN.
+    And,
+    Or,
+    Xor,
+    /// A piece's condition is in `acc`: restore `acc` from the stack, then on NaN push it, set
+    /// `acc` to NaN and go to `end`; on false go to `next` (the next piece); on true go on (to
+    /// the piece's value).
+    Branch {
+        next: u32,
+        end: u32,
+    },
+    /// Go to the instruction.
+    Jump(u32),
+}
+
+/// An expression compiled to a flat sequence of [`Op`]s, evaluated in a loop (no recursion,
+/// no pointers to follow) with exactly the arithmetic of [`Expr::eval`], operation for
+/// operation, so the two give the same bits.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Program {
+    code: Vec<Op>,
+}
+
+impl Program {
+    /// `e` as a program, or `None` if it needs more than [`PROGRAM_STACK`] operands waiting.
+    pub(crate) fn compile(e: &Expr) -> Option<Self> {
+        let mut p = Emitter {
+            code: Vec::new(),
+            depth: 0,
+            deepest: 0,
+        };
+        p.emit(e);
+        (p.deepest <= PROGRAM_STACK).then_some(Self { code: p.code })
+    }
+
+    /// Value, reading variables from `v`.
+    #[inline]
+    pub(crate) fn eval(&self, v: &[f64]) -> f64 {
+        let code = &self.code[..];
+        let mut stack = [0.0f64; PROGRAM_STACK];
+        let mut sp = 0usize;
+        let mut acc = 0.0f64;
+        let mut pc = 0usize;
+        macro_rules! push {
+            ($x:expr) => {{
+                let x = $x;
+                stack[sp] = acc;
+                sp += 1;
+                acc = x;
+            }};
+        }
+        macro_rules! pop {
+            () => {{
+                sp -= 1;
+                stack[sp]
+            }};
+        }
+        while let Some(&op) = code.get(pc) {
+            pc += 1;
+            match op {
+                Op::Const(c) => push!(c),
+                Op::Var(i) => push!(v[i as usize]),
+                Op::F1(f) => acc = f1(f, acc),
+                Op::F2(f) => {
+                    let x = pop!();
+                    acc = f2(f, x, acc);
+                }
+                Op::F2V(f, i) => acc = f2(f, acc, v[i as usize]),
+                Op::F2C(f, c) => acc = f2(f, acc, c),
+                Op::AddV(i) => acc += v[i as usize],
+                Op::AddC(c) => acc += c,
+                Op::MulV(i) => acc *= v[i as usize],
+                Op::MulC(c) => acc *= c,
+                // IEEE addition and multiplication are commutative, bit for bit.
+                Op::Add => acc += pop!(),
+                Op::Mul => acc *= pop!(),
+                Op::Min => acc = nan_in_nan_out(pop!(), acc, f64::min),
+                Op::Max => acc = nan_in_nan_out(pop!(), acc, f64::max),
+                Op::Truth => acc = logic(acc.is_nan(), || holds(acc)),
+                Op::And | Op::Or | Op::Xor => {
+                    let t = pop!();
+                    acc = logic(t.is_nan() || acc.is_nan(), || {
+                        let (a, b) = (holds(t), holds(acc));
+                        match op {
+                            Op::And => a && b,
+                            Op::Or => a || b,
+                            _ => a != b,
+                        }
+                    });
+                }
+                Op::Branch { next, end } => {
+                    let c = acc;
+                    acc = pop!();
+                    if c.is_nan() {
+                        push!(f64::NAN);
+                        pc = end as usize;
+                    } else if !holds(c) {
+                        pc = next as usize;
+                    }
+                }
+                Op::Jump(to) => pc = to as usize,
+            }
+        }
+        acc
+    }
+}
+
+struct Emitter {
+    code: Vec<Op>,
+    /// Operands waiting, now and at most.
+    depth: usize,
+    deepest: usize,
+}
+
+impl Emitter {
+    fn push(&mut self, op: Op) {
+        self.code.push(op);
+        self.depth += 1;
+        self.deepest = self.deepest.max(self.depth);
+    }
+
+    fn op(&mut self, op: Op, pops: usize) {
+        self.code.push(op);
+        self.depth -= pops;
+    }
+
+    fn at(&self) -> u32 {
+        self.code.len() as u32
+    }
+
+    /// The code of `e`: it pushes `acc` once and leaves `e`'s value in `acc`.
+    fn emit(&mut self, e: &Expr) {
+        match e {
+            Expr::Const(c) => self.push(Op::Const(*c)),
+            Expr::Var(i) => self.push(Op::Var(*i as u32)),
+            Expr::F1(f, a) => {
+                self.emit(a);
+                self.op(Op::F1(*f), 0);
+            }
+            Expr::F2(f, a, b) => {
+                self.emit(a);
+                match **b {
+                    // The operand read where it is instead of pushed: the same operation.
+                    Expr::Var(i) => self.op(Op::F2V(*f, i as u32), 0),
+                    Expr::Const(c) => self.op(Op::F2C(*f, c), 0),
+                    _ => {
+                        self.emit(b);
+                        self.op(Op::F2(*f), 1);
+                    }
+                }
+            }
+            Expr::Fn(f, args) => {
+                // Expr::eval folds from the operation's identity (the sum from `Sum`'s own
+                // start); each is exact against the first argument, so the first is where the
+                // fold starts, unless `Sum` starts from +0, which turns a first -0 into +0.
+                let start: f64 = std::iter::empty::<f64>().sum();
+                let (op, truth) = match f {
+                    Fn::Add => (Op::Add, false),
+                    Fn::Mul => (Op::Mul, false),
+                    Fn::Min => (Op::Min, false),
+                    Fn::Max => (Op::Max, false),
+                    Fn::And => (Op::And, true),
+                    Fn::Or => (Op::Or, true),
+                    Fn::Xor => (Op::Xor, true),
+                };
+                let mut rest = args.iter();
+                if *f == Fn::Add && start.to_bits() != (-0.0f64).to_bits() {
+                    self.push(Op::Const(start));
+                } else if let Some(first) = rest.next() {
+                    self.emit(first);
+                    if truth {
+                        self.op(Op::Truth, 0);
+                    }
+                } else {
+                    unreachable!("the compiler gives n-ary operators at least one argument");
+                }
+                for a in rest {
+                    // A running sum or product (acc) and the next argument, in that order
+                    // either way: the same operation.
+                    match (a, op) {
+                        (Expr::Var(i), Op::Add) => self.op(Op::AddV(*i as u32), 0),
+                        (Expr::Const(c), Op::Add) => self.op(Op::AddC(*c), 0),
+                        (Expr::Var(i), Op::Mul) => self.op(Op::MulV(*i as u32), 0),
+                        (Expr::Const(c), Op::Mul) => self.op(Op::MulC(*c), 0),
+                        _ => {
+                            self.emit(a);
+                            self.op(op, 1);
+                        }
+                    }
+                }
+            }
+            Expr::Piecewise(pieces, otherwise) => {
+                let mut jumps = Vec::new();
+                for (value, condition) in pieces {
+                    self.emit(condition);
+                    let branch = self.code.len();
+                    self.op(Op::Branch { next: 0, end: 0 }, 1);
+                    self.emit(value);
+                    jumps.push(self.code.len());
+                    self.op(Op::Jump(0), 0);
+                    // The next piece starts with what was waiting before this one.
+                    self.depth -= 1;
+                    let next = self.at();
+                    jumps.push(branch);
+                    if let Op::Branch { next: n, .. } = &mut self.code[branch] {
+                        *n = next;
+                    }
+                }
+                match otherwise {
+                    Some(o) => self.emit(o),
+                    None => self.push(Op::Const(f64::NAN)),
+                }
+                let end = self.at();
+                for k in jumps {
+                    match &mut self.code[k] {
+                        Op::Jump(to) => *to = end,
+                        Op::Branch { end: e, .. } => *e = end,
+                        _ => unreachable!("only jumps and branches are patched"),
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const F1S: [F1; 18] = [
+        F1::Neg,
+        F1::Abs,
+        F1::Sin,
+        F1::Cos,
+        F1::Tan,
+        F1::Asin,
+        F1::Acos,
+        F1::Atan,
+        F1::Sinh,
+        F1::Cosh,
+        F1::Tanh,
+        F1::Exp,
+        F1::Ln,
+        F1::Log10,
+        F1::Sqrt,
+        F1::Floor,
+        F1::Ceil,
+        F1::Not,
+    ];
+    const F2S: [F2; 14] = [
+        F2::Sub,
+        F2::Div,
+        F2::Pow,
+        F2::Atan2,
+        F2::Rem,
+        F2::Quotient,
+        F2::Log,
+        F2::Root,
+        F2::Lt,
+        F2::Le,
+        F2::Gt,
+        F2::Ge,
+        F2::Eq,
+        F2::Ne,
+    ];
+    const FNS: [Fn; 7] = [Fn::Add, Fn::Mul, Fn::Min, Fn::Max, Fn::And, Fn::Or, Fn::Xor];
+    /// Values where the arithmetic has edges: signed zeros, NaN, infinities, a subnormal.
+    const EDGES: [f64; 9] = [
+        0.0,
+        -0.0,
+        1.0,
+        -1.0,
+        f64::NAN,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        5e-324,
+        0.5,
+    ];
+
+    struct Rng(u64);
+    impl Rng {
+        fn next(&mut self) -> u64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            self.0
+        }
+        fn below(&mut self, n: usize) -> usize {
+            (self.next() % n as u64) as usize
+        }
+        fn value(&mut self) -> f64 {
+            if self.below(3) == 0 {
+                EDGES[self.below(EDGES.len())]
+            } else {
+                (self.next() >> 11) as f64 / (1u64 << 53) as f64 * 8.0 - 4.0
+            }
+        }
+    }
+
+    fn random_expr(r: &mut Rng, depth: usize) -> Expr {
+        let leaf = depth == 0 || r.below(4) == 0;
+        if leaf {
+            return if r.below(2) == 0 {
+                Expr::Const(r.value())
+            } else {
+                Expr::Var(r.below(4))
+            };
+        }
+        let d = depth - 1;
+        match r.below(4) {
+            0 => Expr::F1(F1S[r.below(F1S.len())], Box::new(random_expr(r, d))),
+            1 => Expr::F2(
+                F2S[r.below(F2S.len())],
+                Box::new(random_expr(r, d)),
+                Box::new(random_expr(r, d)),
+            ),
+            2 => {
+                let n = 1 + r.below(4);
+                Expr::Fn(
+                    FNS[r.below(FNS.len())],
+                    (0..n).map(|_| random_expr(r, d)).collect(),
+                )
+            }
+            _ => {
+                let n = r.below(3) + 1;
+                let pieces = (0..n).map(|_| (random_expr(r, d), random_expr(r, d))).collect();
+                let otherwise = (r.below(2) == 0).then(|| Box::new(random_expr(r, d)));
+                Expr::Piecewise(pieces, otherwise)
+            }
+        }
+    }
+
+    fn same(a: f64, b: f64) -> bool {
+        a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
+    }
+
+    #[test]
+    fn a_program_computes_the_bits_its_tree_does() {
+        let mut r = Rng(0x2545_F491_4F6C_DD1D);
+        let mut compared = 0;
+        for _ in 0..20_000 {
+            let e = random_expr(&mut r, 6);
+            let p = Program::compile(&e).expect("depth 6 fits the program stack");
+            for _ in 0..8 {
+                let v: Vec<f64> = (0..4).map(|_| r.value()).collect();
+                let (want, got) = (e.eval(&v), p.eval(&v));
+                assert!(same(want, got), "{e:?} at {v:?}: tree {want:e}, program {got:e}");
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 160_000);
+    }
+
+    #[test]
+    fn an_expression_too_deep_for_the_program_stack_keeps_its_tree() {
+        // ((((x - (x - (x - ...)))): each level waits for the next, one operand per level.
+        let mut e = Expr::Var(0);
+        for _ in 0..PROGRAM_STACK {
+            e = Expr::F2(
+                F2::Sub,
+                Box::new(Expr::Var(0)),
+                Box::new(Expr::F1(F1::Neg, Box::new(e))),
+            );
+        }
+        assert!(Program::compile(&e).is_none());
+        // Leaning the other way it needs no stack at all.
+        let mut e = Expr::Var(0);
+        for _ in 0..2 * PROGRAM_STACK {
+            e = Expr::F2(F2::Sub, Box::new(e), Box::new(Expr::Var(0)));
+        }
+        let p = Program::compile(&e).unwrap();
+        assert!(same(p.eval(&[1.5]), e.eval(&[1.5])));
+        assert!(p.code.len() <= 2 * PROGRAM_STACK + 1);
+    }
 }

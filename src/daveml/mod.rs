@@ -34,7 +34,7 @@ pub use table::{Axis, Interpolation, Table, MAX_DIMS};
 
 use std::collections::HashMap;
 
-use expr::{compile_math, elements, text_content, Expr};
+use expr::{compile_math, elements, text_content, Expr, Program};
 use roxmltree::Node;
 
 use crate::error::{Error, Result};
@@ -149,7 +149,27 @@ pub struct Model {
     input_limits: Vec<(usize, f64, f64)>,
     /// Limits of every variable (±∞ without).
     limits: Vec<(f64, f64)>,
+    /// What [`Model::evaluate`] does, in `order`: each computed variable with how it is
+    /// computed and its limits, in one list (one pass over contiguous memory).
+    steps: Vec<Step>,
     shots: Vec<StaticShot>,
+}
+
+/// One computed variable of [`Model::evaluate`].
+#[derive(Clone, Debug, PartialEq)]
+struct Step {
+    slot: usize,
+    how: How,
+    /// Limits, if it has any (`None`: ±∞, where limiting changes nothing).
+    limits: Option<(f64, f64)>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+enum How {
+    Program(Program),
+    /// An expression too deep for a program's stack: its tree (`calcs[i]`).
+    Tree,
+    Table(usize),
 }
 
 /// Parsing context: the text (for line numbers), its label and the variables by id.
@@ -561,6 +581,18 @@ impl Model {
             })
             .map(|(i, _)| (i, limits[i].0, limits[i].1))
             .collect();
+        let steps = order
+            .iter()
+            .filter_map(|&i| {
+                let how = match (&calcs[i], table_of[i]) {
+                    (Some(e), _) => Program::compile(e).map_or(How::Tree, How::Program),
+                    (None, Some(t)) => How::Table(t),
+                    (None, None) => return None,
+                };
+                let limits = Some(limits[i]).filter(|&(lo, hi)| lo > f64::NEG_INFINITY || hi < f64::INFINITY);
+                Some(Step { slot: i, how, limits })
+            })
+            .collect();
         let mut model = Self {
             name: header.unwrap_or_else(|| source.to_string()),
             source: source.to_string(),
@@ -571,6 +603,7 @@ impl Model {
             order,
             input_limits,
             limits,
+            steps,
             shots: Vec::new(),
         };
         for c in check {
@@ -626,14 +659,16 @@ impl Model {
         for &(i, lo, hi) in &self.input_limits {
             v[i] = limit(v[i], lo, hi);
         }
-        for &i in &self.order {
-            let x = match (&self.calcs[i], self.table_of[i]) {
-                (Some(e), _) => e.eval(v),
-                (None, Some(t)) => self.tables[t].lookup(v),
-                (None, None) => continue,
+        for s in &self.steps {
+            let x = match &s.how {
+                How::Program(p) => p.eval(v),
+                How::Table(t) => self.tables[*t].lookup(v),
+                How::Tree => self.calcs[s.slot].as_ref().map_or(f64::NAN, |e| e.eval(v)),
             };
-            let (lo, hi) = self.limits[i];
-            v[i] = limit(x, lo, hi);
+            v[s.slot] = match s.limits {
+                Some((lo, hi)) => limit(x, lo, hi),
+                None => x,
+            };
         }
     }
 

@@ -132,13 +132,53 @@ impl Table {
             base[d] = i;
             frac[d] = f;
         }
-        // Sum over the 2^dims corners of the cell, skipping those of zero weight (which also
-        // keeps axes with a single breakpoint inside the data).
+        match dims {
+            1 => self.corners::<1>(&base, &frac),
+            2 => self.corners::<2>(&base, &frac),
+            3 => self.corners::<3>(&base, &frac),
+            4 => self.corners::<4>(&base, &frac),
+            _ => self.corners_any(&base[..dims], &frac[..dims]),
+        }
+    }
+
+    /// The sum over the 2^D corners of the cell at `base` with fractions `frac` (corner bit
+    /// d up on axis d, in ascending order of the corners), each weighted by the product of its
+    /// axes' weights in ascending order of the axes, skipping the corners with a zero weight
+    /// (which also keeps axes with a single breakpoint inside the data). The same arithmetic
+    /// as [`Table::corners_any`], unrolled for the common dimensions.
+    #[inline]
+    fn corners<const D: usize>(&self, base: &[usize; MAX_DIMS], frac: &[f64; MAX_DIMS]) -> f64 {
+        let mut w = [[0.0; 2]; D];
+        let mut at = [[0usize; 2]; D];
+        for d in 0..D {
+            w[d] = [1.0 - frac[d], frac[d]];
+            at[d] = [base[d] * self.strides[d], (base[d] + 1) * self.strides[d]];
+        }
         let mut total = 0.0;
-        for corner in 0..(1usize << dims) {
+        for corner in 0..(1usize << D) {
             let mut weight = 1.0;
             let mut index = 0;
-            for d in 0..dims {
+            let mut zero = false;
+            for d in 0..D {
+                let up = corner >> d & 1;
+                zero |= w[d][up] == 0.0;
+                weight *= w[d][up];
+                index += at[d][up];
+            }
+            if !zero && weight != 0.0 {
+                total += weight * self.data[index];
+            }
+        }
+        total
+    }
+
+    /// [`Table::corners`] for any number of axes.
+    fn corners_any(&self, base: &[usize], frac: &[f64]) -> f64 {
+        let mut total = 0.0;
+        for corner in 0..(1usize << base.len()) {
+            let mut weight = 1.0;
+            let mut index = 0;
+            for d in 0..base.len() {
                 let up = corner >> d & 1 == 1;
                 let w = if up { frac[d] } else { 1.0 - frac[d] };
                 if w == 0.0 {
@@ -213,6 +253,64 @@ mod tests {
             let t = Table::new(vec![b], vec![10.0, 30.0, 40.0], 1);
             assert_eq!(t.lookup(&[x]), want, "{mode:?} at {x}");
         }
+    }
+
+    #[test]
+    fn the_unrolled_corner_sums_are_the_general_one_bit_for_bit() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            state
+        };
+        let edges = [0.0, -0.0, 1e300, -1e300, f64::INFINITY, 5e-324];
+        let value = |next: &mut dyn FnMut() -> u64| {
+            if next() % 5 == 0 {
+                edges[(next() % edges.len() as u64) as usize]
+            } else {
+                (next() >> 11) as f64 / (1u64 << 53) as f64 * 20.0 - 10.0
+            }
+        };
+        let mut compared = 0;
+        for _ in 0..4000 {
+            let dims = 1 + (next() % 5) as usize;
+            let axes: Vec<Axis> = (0..dims)
+                .map(|d| {
+                    let n = 1 + (next() % 4) as usize;
+                    let mut a = axis(d, &(0..n).map(|k| k as f64 * 1.5 - 1.0).collect::<Vec<_>>());
+                    a.extrapolate_low = next() % 2 == 0;
+                    a.extrapolate_high = next() % 2 == 0;
+                    a
+                })
+                .collect();
+            let size: usize = axes.iter().map(|a| a.breakpoints.len()).product();
+            let data = (0..size).map(|_| value(&mut next)).collect();
+            let t = Table::new(axes, data, dims);
+            for _ in 0..10 {
+                // On breakpoints (zero weights), between them, beyond both ends, and far enough
+                // beyond that an extrapolated weight is infinite.
+                let v: Vec<f64> = (0..dims)
+                    .map(|_| match next() % 4 {
+                        0 => (next() % 4) as f64 * 1.5 - 1.0,
+                        1 => [f64::INFINITY, f64::NEG_INFINITY, 1e308, -1e308][(next() % 4) as usize],
+                        _ => (next() >> 11) as f64 / (1u64 << 53) as f64 * 8.0 - 3.0,
+                    })
+                    .collect();
+                let (mut base, mut frac) = ([0usize; MAX_DIMS], [0f64; MAX_DIMS]);
+                for (d, a) in t.axes.iter().enumerate() {
+                    (base[d], frac[d]) = a.locate(v[d]);
+                }
+                let want = t.corners_any(&base[..dims], &frac[..dims]);
+                let got = t.lookup(&v);
+                assert!(
+                    want.to_bits() == got.to_bits() || (want.is_nan() && got.is_nan()),
+                    "{dims} axes at {v:?}: {got:e}, the general sum {want:e}"
+                );
+                compared += 1;
+            }
+        }
+        assert_eq!(compared, 40_000);
     }
 
     #[test]
