@@ -152,6 +152,9 @@ pub struct Model {
     /// What [`Model::evaluate`] does, in `order`: each computed variable with how it is
     /// computed and its limits, in one list (one pass over contiguous memory).
     steps: Vec<Step>,
+    /// The number of table search hints [`Model::evaluate_hinted`] keeps (one per axis of
+    /// every table).
+    hint_slots: usize,
     shots: Vec<StaticShot>,
 }
 
@@ -169,7 +172,11 @@ enum How {
     Program(Program),
     /// An expression too deep for a program's stack: its tree (`calcs[i]`).
     Tree,
-    Table(usize),
+    /// Table `t`, its axes' search hints from `hints` on ([`Model::evaluate_hinted`]).
+    Table {
+        t: usize,
+        hints: usize,
+    },
 }
 
 /// Parsing context: the text (for line numbers), its label and the variables by id.
@@ -581,12 +588,17 @@ impl Model {
             })
             .map(|(i, _)| (i, limits[i].0, limits[i].1))
             .collect();
+        let mut hint_slots = 0;
         let steps = order
             .iter()
             .filter_map(|&i| {
                 let how = match (&calcs[i], table_of[i]) {
                     (Some(e), _) => Program::compile(e).map_or(How::Tree, How::Program),
-                    (None, Some(t)) => How::Table(t),
+                    (None, Some(t)) => {
+                        let hints = hint_slots;
+                        hint_slots += tables[t].axes.len();
+                        How::Table { t, hints }
+                    }
                     (None, None) => return None,
                 };
                 let limits = Some(limits[i]).filter(|&(lo, hi)| lo > f64::NEG_INFINITY || hi < f64::INFINITY);
@@ -604,6 +616,7 @@ impl Model {
             input_limits,
             limits,
             steps,
+            hint_slots,
             shots: Vec::new(),
         };
         for c in check {
@@ -656,13 +669,40 @@ impl Model {
     /// limited to their `minValue`/`maxValue`, as is every computed value; a NaN stays NaN
     /// (a limit would hide the fault). Allocation-free.
     pub fn evaluate(&self, v: &mut [f64]) {
+        self.evaluate_steps(v, None);
+    }
+
+    /// [`Model::evaluate`], with the tables' searches started where the last evaluation with
+    /// these `hints` ended (as many as [`Model::hint_slots`], any values to begin with): the
+    /// same values, bit for bit, sooner for inputs near the last ones (the next stage or step
+    /// of a simulation).
+    ///
+    /// # Panics
+    /// `hints` shorter than [`Model::hint_slots`].
+    pub fn evaluate_hinted(&self, v: &mut [f64], hints: &mut [u32]) {
+        self.evaluate_steps(v, Some(&mut hints[..self.hint_slots]));
+    }
+
+    /// How many search hints [`Model::evaluate_hinted`] takes.
+    #[must_use]
+    pub fn hint_slots(&self) -> usize {
+        self.hint_slots
+    }
+
+    fn evaluate_steps(&self, v: &mut [f64], mut hints: Option<&mut [u32]>) {
         for &(i, lo, hi) in &self.input_limits {
             v[i] = limit(v[i], lo, hi);
         }
         for s in &self.steps {
             let x = match &s.how {
                 How::Program(p) => p.eval(v),
-                How::Table(t) => self.tables[*t].lookup(v),
+                How::Table { t, hints: at } => {
+                    let table = &self.tables[*t];
+                    match hints.as_deref_mut() {
+                        Some(h) => table.lookup_hinted(v, &mut h[*at..*at + table.axes.len()]),
+                        None => table.lookup(v),
+                    }
+                }
                 How::Tree => self.calcs[s.slot].as_ref().map_or(f64::NAN, |e| e.eval(v)),
             };
             v[s.slot] = match s.limits {

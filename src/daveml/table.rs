@@ -40,7 +40,7 @@ pub struct Axis {
 impl Axis {
     /// The segment index and the fraction along it for input `x`.
     #[inline]
-    fn locate(&self, x: f64) -> (usize, f64) {
+    fn locate(&self, x: f64, hint: &mut u32) -> (usize, f64) {
         let bp = &self.breakpoints;
         let n = bp.len();
         if n == 1 {
@@ -64,8 +64,17 @@ impl Axis {
             };
             return (n - 2, f);
         }
-        // bp[i] <= x < bp[i + 1]; x is finite and inside, so the search always lands.
-        let i = bp.partition_point(|&b| b <= x) - 1;
+        // bp[i] <= x < bp[i + 1]; x is finite and inside, so the search always lands. The
+        // interval is unique, so the one the hint names, when x is in it, is the one the
+        // search would find: a lookup near the last one (the next stage, the next step) skips
+        // the search.
+        let h = *hint as usize;
+        let i = if h + 1 < n && bp[h] <= x && x < bp[h + 1] {
+            h
+        } else {
+            bp.partition_point(|&b| b <= x) - 1
+        };
+        *hint = i as u32;
         let f = (x - bp[i]) / (bp[i + 1] - bp[i]);
         let f = match self.interpolation {
             Interpolation::Linear => f,
@@ -120,6 +129,14 @@ impl Table {
     /// The table's value for the inputs in `v` (variable values by index). A NaN input gives NaN.
     #[must_use]
     pub fn lookup(&self, v: &[f64]) -> f64 {
+        self.lookup_hinted(v, &mut [0; MAX_DIMS])
+    }
+
+    /// [`Table::lookup`], starting each axis's search from the interval in `hints` (one per
+    /// axis, any values) and leaving there the interval found: the same value, sooner when the
+    /// inputs are near the last lookup's.
+    #[must_use]
+    pub fn lookup_hinted(&self, v: &[f64], hints: &mut [u32]) -> f64 {
         let dims = self.axes.len();
         let mut base = [0usize; MAX_DIMS];
         let mut frac = [0f64; MAX_DIMS];
@@ -128,7 +145,7 @@ impl Table {
             if x.is_nan() {
                 return f64::NAN;
             }
-            let (i, f) = axis.locate(x);
+            let (i, f) = axis.locate(x, &mut hints[d]);
             base[d] = i;
             frac[d] = f;
         }
@@ -256,7 +273,7 @@ mod tests {
     }
 
     #[test]
-    fn the_unrolled_corner_sums_are_the_general_one_bit_for_bit() {
+    fn the_unrolled_corner_sums_and_hinted_searches_are_the_general_sum_bit_for_bit() {
         let mut state = 0x9E37_79B9_7F4A_7C15u64;
         let mut next = move || {
             state ^= state << 13;
@@ -299,7 +316,7 @@ mod tests {
                     .collect();
                 let (mut base, mut frac) = ([0usize; MAX_DIMS], [0f64; MAX_DIMS]);
                 for (d, a) in t.axes.iter().enumerate() {
-                    (base[d], frac[d]) = a.locate(v[d]);
+                    (base[d], frac[d]) = a.locate(v[d], &mut 0);
                 }
                 let want = t.corners_any(&base[..dims], &frac[..dims]);
                 let got = t.lookup(&v);
@@ -307,6 +324,18 @@ mod tests {
                     want.to_bits() == got.to_bits() || (want.is_nan() && got.is_nan()),
                     "{dims} axes at {v:?}: {got:e}, the general sum {want:e}"
                 );
+                // Search hints of any value (the right interval, a wrong one, none that
+                // exists) change nothing but where the search starts.
+                let mut hints: Vec<u32> = (0..dims)
+                    .map(|_| [0, 1, 2, u32::MAX][(next() % 4) as usize])
+                    .collect();
+                let hinted = t.lookup_hinted(&v, &mut hints);
+                assert!(
+                    hinted.to_bits() == got.to_bits() || (hinted.is_nan() && got.is_nan()),
+                    "{dims} axes at {v:?}, hinted: {hinted:e} against {got:e}"
+                );
+                let again = t.lookup_hinted(&v, &mut hints);
+                assert!(again.to_bits() == got.to_bits() || (again.is_nan() && got.is_nan()));
                 compared += 1;
             }
         }

@@ -117,6 +117,9 @@ struct Instance {
     label: String,
     model: Arc<Model>,
     values: Vec<f64>,
+    /// The model's table search hints ([`Model::evaluate_hinted`]): where the last
+    /// evaluation's lookups landed, which changes no value, only how soon it is found.
+    hints: Vec<u32>,
     reads: Vec<Read>,
     dynamic: bool,
 }
@@ -630,6 +633,7 @@ impl Vehicle {
                 label: ms.label.clone(),
                 model: Arc::clone(model),
                 values,
+                hints: vec![0; model.hint_slots()],
                 reads,
                 dynamic,
             });
@@ -980,7 +984,7 @@ impl Vehicle {
             };
             inst.values[r.var] = x * r.scale;
         }
-        inst.model.evaluate(&mut inst.values);
+        inst.model.evaluate_hinted(&mut inst.values, &mut inst.hints);
     }
 
     #[inline]
