@@ -353,8 +353,9 @@ fn native_batch(s: &Scenario, runs: usize) -> Result<Vec<Row>, String> {
     .collect())
 }
 
-/// The cost of one evaluation of NASA's F-16 aerodynamics (F16_aero.dml, 16 tables), over
-/// inputs that sweep its range.
+/// The cost of one evaluation of NASA's F-16 aerodynamics (F16_aero.dml, 18 tables), over
+/// inputs that sweep its range (each far from the last, so without search hints: a table's
+/// search starts from nothing).
 fn daveml_eval(nesc: &Path, runs: usize) -> Result<Row, String> {
     let path = nesc.join("All_models/F16_package/F16_S119_source/F16_aero.dml");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
