@@ -1,9 +1,9 @@
 //! NASA's DAVE-ML models (`All_models/` of the NESC data): every file reads, and every
 //! `checkData` static shot in them passes within the tolerance the file gives.
 
-#[path = "../src/bin/aloft/data.rs"]
-#[allow(dead_code)]
-mod data;
+mod support;
+
+use support::data;
 
 use std::path::{Path, PathBuf};
 
@@ -44,6 +44,15 @@ const NOT_A_NUMBER: &str = "orbital_sphere_inertia.dml";
 
 fn is_valid(p: &Path) -> bool {
     p.file_name().is_some_and(|n| n != NOT_A_NUMBER)
+}
+
+#[test]
+fn nesc_table_search_hints_change_no_value() {
+    let dir = models_dir().join("F16_package/F16_S119_source");
+    for f in ["F16_aero.dml", "F16_prop.dml", "F16_control.dml", "F16_gnc.dml"] {
+        let m = read(&dir.join(f));
+        assert_eq!(support::hinted_evaluation_is_plain(&m), 1600, "{f}");
+    }
 }
 
 #[test]

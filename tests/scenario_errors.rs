@@ -772,6 +772,38 @@ fn a_model_that_stops_being_finite_inside_a_step_is_named() {
     assert!(sim.state_vector().iter().all(|x| x.is_finite()));
 }
 
+#[test]
+fn a_state_that_overflows_is_not_blamed_on_a_model_variable_it_made_non_finite() {
+    // Case 9's cannonball at 1 g with a drag coefficient of 1e200 above 1 ft/s (a piecewise
+    // of the airspeed): the first stage's drag overflows the state, and the later stages'
+    // airspeed is not finite, so the piecewise of it is not either. That is the overflow's
+    // doing, not the model's: no variable is named.
+    let nasa = std::fs::read_to_string(support::nesc_dir().join("All_models/cannonball_aero.dml")).unwrap();
+    let math = "<math xmlns=\"http://www.w3.org/1998/Math/MathML\"><piecewise><piece><cn>1e200</cn>\
+        <apply><gt/><ci>VT</ci><cn>1</cn></apply></piece></piecewise></math>";
+    let edited = nasa.replacen(
+        "<variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\" initialValue=\"0.1\">",
+        &format!(
+            "<variableDef name=\"trueAirspeed\" varID=\"VT\" units=\"ft_s\"><isInput/></variableDef>\n\
+             <variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\"><calculation>{math}</calculation>"
+        ),
+        1,
+    );
+    let nasa_files = support::models();
+    let files = move |r: &str| match r {
+        "overflow.dml" => Ok(edited.clone()),
+        _ => aloft::scenario::Files::read(&nasa_files, r),
+    };
+    let mut v = base();
+    v["vehicle"]["models"][1]["dml"] = "overflow.dml".into();
+    v["integrator"]["step"] = "1 s".into();
+    v["output_step"] = "1 s".into();
+    let mut sim = Simulation::new(Scenario::from_value(&v, &files).unwrap()).unwrap();
+    let e = sim.run().unwrap_err().to_string();
+    assert!(e.contains("the state became non-finite"), "{e}");
+    assert!(!e.contains("the vehicle model is not finite"), "{e}");
+}
+
 /// The error of reading case 9 with NASA's cannonball_aero.dml edited by `edit` as its
 /// aerodynamics.
 fn edited_aero_error(edit: impl Fn(&str) -> String) -> String {

@@ -166,6 +166,16 @@ fn wasm_every_check_case_in_nasas_dave_ml_files_passes() {
 }
 
 #[wasm_bindgen_test]
+fn wasm_table_search_hints_change_no_value() {
+    let dir = format!("{}/All_models/F16_package/F16_S119_source", data_dir());
+    for f in ["F16_aero.dml", "F16_prop.dml"] {
+        let text = read_file_sync(&format!("{dir}/{f}"), "utf8").unwrap();
+        let model = aloft::daveml::Model::parse(&text, f).unwrap_or_else(|e| panic!("{e}"));
+        assert_eq!(support::hinted_evaluation_is_plain(&model), 1600, "{f}");
+    }
+}
+
+#[wasm_bindgen_test]
 fn wasm_atmosphere_is_bit_identical_to_native() {
     assert_eq!(
         support::atmosphere_digest(),

@@ -624,7 +624,8 @@ pub(crate) enum Op {
 
 /// An expression compiled to a flat sequence of [`Op`]s, evaluated in a loop (no recursion,
 /// no pointers to follow) with exactly the arithmetic of [`Expr::eval`], operation for
-/// operation, so the two give the same bits.
+/// operation, so the two give the same bits (NaN where the tree gives NaN: which NaN is not
+/// fixed by Rust's floating-point semantics on either path).
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Program {
     code: Vec<Op>,
@@ -680,7 +681,8 @@ impl Program {
                 Op::AddC(c) => acc += c,
                 Op::MulV(i) => acc *= v[i as usize],
                 Op::MulC(c) => acc *= c,
-                // IEEE addition and multiplication are commutative, bit for bit.
+                // IEEE addition and multiplication are commutative, bit for bit (but for
+                // which of two NaNs survives, which Rust leaves open either way).
                 Op::Add => acc += pop!(),
                 Op::Mul => acc *= pop!(),
                 Op::Min => acc = nan_in_nan_out(pop!(), acc, f64::min),
@@ -760,8 +762,10 @@ impl Emitter {
             }
             Expr::Fn(f, args) => {
                 // Expr::eval folds from the operation's identity (the sum from `Sum`'s own
-                // start); each is exact against the first argument, so the first is where the
-                // fold starts, unless `Sum` starts from +0, which turns a first -0 into +0.
+                // start). For a sum or a product that start changes no first argument, NaN
+                // included, so the fold starts at the first argument, unless `Sum` starts from
+                // +0 (which turns a first -0 into +0); min and max fold from ±∞, whose
+                // NaN check turns a NaN into f64::NAN, so they start there.
                 let start: f64 = std::iter::empty::<f64>().sum();
                 let (op, truth) = match f {
                     Fn::Add => (Op::Add, false),
@@ -775,6 +779,14 @@ impl Emitter {
                 let mut rest = args.iter();
                 if *f == Fn::Add && start.to_bits() != (-0.0f64).to_bits() {
                     self.push(Op::Const(start));
+                } else if matches!(f, Fn::Min | Fn::Max) {
+                    // From the fold's own start: a NaN argument then becomes the tree's
+                    // f64::NAN, not that argument's NaN.
+                    self.push(Op::Const(if *f == Fn::Min {
+                        f64::INFINITY
+                    } else {
+                        f64::NEG_INFINITY
+                    }));
                 } else if let Some(first) = rest.next() {
                     self.emit(first);
                     if truth {
@@ -939,6 +951,9 @@ mod tests {
         }
     }
 
+    /// The same bits, or both NaN: which NaN an operation on two NaNs gives is not fixed by
+    /// Rust's floating-point semantics (the compiler may swap a product's operands), for
+    /// either path.
     fn same(a: f64, b: f64) -> bool {
         a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan())
     }

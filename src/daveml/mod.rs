@@ -1146,8 +1146,7 @@ const TEXT_ELEMENTS: &[&str] = &[
 /// meant.
 fn check_stray_text(ctx: &Ctx, root: Node) -> Result<()> {
     for t in root.descendants().filter(|n| n.is_text()) {
-        let raw = t.text().unwrap_or("");
-        let text = raw.trim();
+        let text = t.text().unwrap_or("").trim();
         if text.is_empty() {
             continue;
         }
@@ -1158,10 +1157,15 @@ fn check_stray_text(ctx: &Ctx, root: Node) -> Result<()> {
             || t.ancestors()
                 .any(|a| a.is_element() && (is_metadata(a) || name(a) == "fileHeader"));
         if !free {
+            // Whitespace runs (line breaks among them) shown as one space.
+            let words: Vec<&str> = text.split_whitespace().collect();
+            let text = words.join(" ");
             let shown: String = text.chars().take(40).collect();
             let more = if text.chars().count() > 40 { "…" } else { "" };
-            // The line of the text itself, not of the whitespace before it.
-            let at = t.range().start + (raw.len() - raw.trim_start().len());
+            // The line of the text itself, not of the whitespace before it, measured in the
+            // source (the node's text has its CRLFs made LFs, its range counts the bytes).
+            let source = &ctx.text[t.range()];
+            let at = t.range().start + (source.len() - source.trim_start().len());
             return Err(Error::Model {
                 file: ctx.source.clone(),
                 line: line_of(ctx.text, at),
@@ -1724,6 +1728,11 @@ mod tests {
         assert!(e.contains("line 4: text \"2.0\" in <variableDef>"), "{e}");
         let e = err(&format!("<variableDef varID=\"a\" units=\"nd\"><calculation><math {MATH}><apply>x<plus/><cn>1</cn><cn>2</cn></apply></math></calculation></variableDef>"));
         assert!(e.contains("text \"x\" in <apply>"), "{e}");
+        // Line endings of CRLF count as one line each, as LF ones do; a line break inside
+        // the text is shown as a space.
+        let crlf = "<?xml version=\"1.0\"?>\r\n<DAVEfunc>\r\n<variableDef varID=\"a\" units=\"nd\">\r\n\r\n\r\n2.0\r\n3.0</variableDef>\r\n</DAVEfunc>\r\n";
+        let e = Model::parse(crlf, "crlf.dml").unwrap_err().to_string();
+        assert!(e.contains("line 6: text \"2.0 3.0\" in <variableDef>"), "{e}");
         let long = "y".repeat(60);
         let e = err(&format!(
             "<variableDef varID=\"a\" units=\"nd\" initialValue=\"1\">{long}</variableDef>"

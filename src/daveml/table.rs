@@ -69,7 +69,8 @@ impl Axis {
         // search would find: a lookup near the last one (the next stage, the next step) skips
         // the search.
         let h = *hint as usize;
-        let i = if h + 1 < n && bp[h] <= x && x < bp[h + 1] {
+        // (h < n - 1, not h + 1 < n: a hint of u32::MAX must not wrap a 32-bit usize.)
+        let i = if h < n - 1 && bp[h] <= x && x < bp[h + 1] {
             h
         } else {
             bp.partition_point(|&b| b <= x) - 1
@@ -135,6 +136,9 @@ impl Table {
     /// [`Table::lookup`], starting each axis's search from the interval in `hints` (one per
     /// axis, any values) and leaving there the interval found: the same value, sooner when the
     /// inputs are near the last lookup's.
+    ///
+    /// # Panics
+    /// `hints` shorter than the table's axes.
     #[must_use]
     pub fn lookup_hinted(&self, v: &[f64], hints: &mut [u32]) -> f64 {
         let dims = self.axes.len();

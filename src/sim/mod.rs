@@ -867,6 +867,8 @@ impl Simulation {
         struct Watch<'a> {
             model: &'a mut Model,
             fault: Option<(f64, String)>,
+            /// A stage's state was not finite: later stages are not looked at.
+            stopped: bool,
         }
         impl crate::integrate::OdeSystem for Watch<'_> {
             fn dim(&self) -> usize {
@@ -874,9 +876,13 @@ impl Simulation {
             }
             fn derivative(&mut self, t: f64, x: &[f64], dx: &mut [f64]) {
                 self.model.derivative(t, x, dx);
-                if self.fault.is_none() {
+                // A stage whose state is already non-finite (an earlier stage's derivative
+                // overflowed) makes every model variable downstream non-finite: it is no
+                // evidence against any of them.
+                if self.fault.is_none() && !self.stopped && x.iter().all(|v| v.is_finite()) {
                     self.fault = self.model.vehicle.fault().map(|f| (t, f));
                 }
+                self.stopped |= !x.iter().all(|v| v.is_finite());
             }
             fn project(&self, x: &mut [f64]) {
                 self.model.project(x);
@@ -889,6 +895,7 @@ impl Simulation {
         let mut watch = Watch {
             model: &mut self.model,
             fault: None,
+            stopped: false,
         };
         let mut out = vec![0.0; self.x.len()];
         Rk4::new(self.x.len()).step(&mut watch, self.t, h, &self.x, &mut out);

@@ -159,3 +159,42 @@ pub fn atmosphere_digest() -> String {
     }
     format!("{:016x}", d.finish())
 }
+
+/// Evaluate `model` over inputs sweeping (and leaving) their range, plainly and with table
+/// search hints started at each of several values, wrong and out of range ones included
+/// (`u32::MAX` too, which once wrapped a 32-bit index): the same bits every time (NaN where
+/// NaN). Returns the number of evaluations compared.
+pub fn hinted_evaluation_is_plain(model: &aloft::daveml::Model) -> usize {
+    let inputs: Vec<usize> = (0..model.variables().len())
+        .filter(|&i| model.variables()[i].is_input())
+        .collect();
+    let mut compared = 0;
+    for start in [0, 1, 7, u32::MAX] {
+        let mut hints = vec![start; model.hint_slots()];
+        let (mut plain, mut hinted) = (model.initial_values(), model.initial_values());
+        for k in 0..400 {
+            let x = k as f64 / 400.0;
+            for (j, &i) in inputs.iter().enumerate() {
+                // Slowly through the range (hints mostly right), then jumping (mostly wrong).
+                let u = if k < 200 {
+                    x
+                } else {
+                    (x * 37.0 + 0.37 * j as f64) % 1.0
+                };
+                plain[i] = -60.0 + 140.0 * u;
+                hinted[i] = plain[i];
+            }
+            model.evaluate(&mut plain);
+            model.evaluate_hinted(&mut hinted, &mut hints);
+            for (a, b) in plain.iter().zip(&hinted) {
+                assert!(
+                    a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()),
+                    "{}: hinted {b:e}, plain {a:e}",
+                    model.name
+                );
+            }
+            compared += 1;
+        }
+    }
+    compared
+}
