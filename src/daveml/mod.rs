@@ -23,7 +23,7 @@
 //! What is not (an error naming the element and its line, never a silent zero):
 //! `ungriddedTableDef` (no NESC model uses one, and DAVE-ML leaves its interpolation to the
 //! implementer), spline interpolation, MathML elements other than the ones above, text
-//! where no element reads text. Metadata (`fileHeader`, `description`, `provenance`,
+//! where no element reads text, attribute defaults declared in an internal DTD. Metadata (`fileHeader`, `description`, `provenance`,
 //! `uncertainty`) is skipped. A top-level `griddedTableDef` that no function uses is still
 //! checked (breakpoint sets, numbers, size).
 
@@ -375,6 +375,7 @@ impl Model {
                 format!("the root element is <{}>, not <DAVEfunc>", name(root)),
             ));
         }
+        check_no_attribute_defaults(&ctx, root)?;
         let mut header = None;
         let mut var_nodes = Vec::new();
         // Each breakpoint set with its breakpointDef (whose units it is written in).
@@ -1123,6 +1124,38 @@ fn check_unused_table(ctx: &Ctx, table: Node, breakpoints: &HashMap<String, (Vec
     Ok(())
 }
 
+/// Refuse an internal DTD subset that declares attribute defaults (`<!ATTLIST …>`): the XML
+/// parser does not apply them, so an attribute the file leaves to its DTD would read as
+/// aloft's default (DAVE-ML's own) instead of the one the file declares. Entities declared
+/// there are expanded as usual; an external DTD (NASA's files name DAVEfunc.dtd) is not read,
+/// and aloft's defaults are that DTD's.
+fn check_no_attribute_defaults(ctx: &Ctx, root: Node) -> Result<()> {
+    let mut prolog = &ctx.text[..root.range().start];
+    let mut offset = 0;
+    loop {
+        let comment = prolog.find("<!--");
+        let attlist = prolog.find("<!ATTLIST");
+        match (comment, attlist) {
+            (Some(c), Some(a)) if c < a => {
+                // Skip the comment (an ATTLIST written inside one declares nothing).
+                let end = prolog[c..].find("-->").map_or(prolog.len(), |e| c + e + 3);
+                offset += end;
+                prolog = &prolog[end..];
+            }
+            (_, Some(a)) => {
+                return Err(Error::Model {
+                    file: ctx.source.clone(),
+                    line: line_of(ctx.text, offset + a),
+                    message: "the internal DTD declares attribute defaults (<!ATTLIST …>), which \
+                              aloft does not apply: write those attributes on the elements"
+                        .into(),
+                });
+            }
+            _ => return Ok(()),
+        }
+    }
+}
+
 /// Elements whose text is their content; text anywhere else (outside metadata and the file
 /// header) would be dropped, so it is an error.
 const TEXT_ELEMENTS: &[&str] = &[
@@ -1714,6 +1747,27 @@ mod tests {
              <griddedTableDef gtID=\"A\"><breakpointRefs><bpRef bpID=\"B\"/></breakpointRefs><dataTable>1</dataTable></griddedTableDef>"
         ));
         assert!(e.contains("griddedTableDef Z:"), "{e}");
+    }
+
+    #[test]
+    fn attribute_defaults_in_an_internal_dtd_are_refused() {
+        // Attribute defaults in an internal DTD are refused (they would not be applied);
+        // entities and ATTLISTs in comments are fine.
+        let dtd = |subset: &str| {
+            Model::parse(
+                &format!("<?xml version=\"1.0\"?>\n<!DOCTYPE DAVEfunc [\n{subset}\n]>\n<DAVEfunc><variableDef varID=\"a\" units=\"nd\" initialValue=\"&one;\"/></DAVEfunc>"),
+                "dtd.dml",
+            )
+        };
+        let e = dtd("<!ENTITY one \"1\">\n<!ATTLIST independentVarRef extrapolate CDATA \"both\">")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("dtd.dml: line 4: the internal DTD declares attribute defaults"),
+            "{e}"
+        );
+        assert_eq!(dtd("<!ENTITY one \"1\">").unwrap().initial_values(), vec![1.0]);
+        assert!(dtd("<!ENTITY one \"1\"><!-- <!ATTLIST x y CDATA \"z\"> -->").is_ok());
     }
 
     #[test]
