@@ -242,7 +242,7 @@ pub fn run_all(root: &Path, o: &Options) -> Result<(Vec<Row>, Vec<Skipped>), Str
         let mut s = scenario(sphere, &files)?;
         s.record = aloft::scenario::RecordSpec::Off;
         rows.extend(native_batch(&s, o.runs)?);
-        rows.push(daveml_eval(&o.nesc, o.runs)?);
+        rows.extend(daveml_eval(&o.nesc, o.runs)?);
     }
     if o.wasm {
         match wasm_rows(root, o) {
@@ -354,43 +354,63 @@ fn native_batch(s: &Scenario, runs: usize) -> Result<Vec<Row>, String> {
 }
 
 /// The cost of one evaluation of NASA's F-16 aerodynamics (F16_aero.dml, 18 tables), over
-/// inputs that sweep its range (each far from the last, so without search hints: a table's
-/// search starts from nothing).
-fn daveml_eval(nesc: &Path, runs: usize) -> Result<Row, String> {
+/// inputs that sweep its range: `daveml_f16_aero_eval` with each evaluation's inputs far from
+/// the last's and no search hints (every table search starts from nothing), and
+/// `daveml_f16_aero_eval_near` with the inputs moving slowly and the hints a vehicle keeps
+/// ([`aloft::daveml::Model::evaluate_hinted`]), as in a simulation's successive stages.
+fn daveml_eval(nesc: &Path, runs: usize) -> Result<Vec<Row>, String> {
     let path = nesc.join("All_models/F16_package/F16_S119_source/F16_aero.dml");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
     let model = aloft::daveml::Model::parse(&text, "F16_aero.dml").map_err(|e| e.to_string())?;
     let inputs: Vec<usize> = (0..model.variables().len())
         .filter(|&i| model.variables()[i].is_input())
         .collect();
-    let mut values = model.initial_values();
     let n = 200_000u64;
-    let mut times = Vec::new();
-    for _ in 0..runs {
-        let t0 = Instant::now();
-        for k in 0..n {
-            let x = (k % 997) as f64 / 997.0;
-            for (j, &i) in inputs.iter().enumerate() {
-                values[i] = -10.0 + 50.0 * ((x + 0.37 * j as f64) % 1.0);
+    let mut rows = Vec::new();
+    for near in [false, true] {
+        let mut values = model.initial_values();
+        let mut hints = vec![0; model.hint_slots()];
+        let mut times = Vec::new();
+        for _ in 0..runs {
+            let t0 = Instant::now();
+            for k in 0..n {
+                let x = if near {
+                    (k % 200_000) as f64 / 200_000.0
+                } else {
+                    (k % 997) as f64 / 997.0
+                };
+                for (j, &i) in inputs.iter().enumerate() {
+                    values[i] = -10.0 + 50.0 * ((x + 0.37 * j as f64) % 1.0);
+                }
+                if near {
+                    model.evaluate_hinted(&mut values, &mut hints);
+                } else {
+                    model.evaluate(&mut values);
+                }
             }
-            model.evaluate(&mut values);
+            std::hint::black_box(&values);
+            times.push(t0.elapsed().as_secs_f64());
         }
-        std::hint::black_box(&values);
-        times.push(t0.elapsed().as_secs_f64());
+        let (min_s, median_s) = min_median(&times);
+        rows.push(Row {
+            workload: if near {
+                "daveml_f16_aero_eval_near"
+            } else {
+                "daveml_f16_aero_eval"
+            }
+            .into(),
+            engine: "aloft-native".into(),
+            runs,
+            min_s: min_s / n as f64,
+            median_s: median_s / n as f64,
+            steps_per_s: n as f64 / min_s,
+            steps: 1,
+            rhs_evals: 0,
+            max_alt_err_ft: None,
+            python_loop_s: None,
+        });
     }
-    let (min_s, median_s) = min_median(&times);
-    Ok(Row {
-        workload: "daveml_f16_aero_eval".into(),
-        engine: "aloft-native".into(),
-        runs,
-        min_s: min_s / n as f64,
-        median_s: median_s / n as f64,
-        steps_per_s: n as f64 / min_s,
-        steps: 1,
-        rhs_evals: 0,
-        max_alt_err_ft: None,
-        python_loop_s: None,
-    })
+    Ok(rows)
 }
 
 /// A wasm row with the histories `aloft bench` turns into the accuracy figure.
@@ -694,7 +714,7 @@ pub fn to_text(rows: &[Row], skipped: &[Skipped]) -> String {
         seen.push(&r.workload);
         let native = find(&r.workload, "aloft-native");
         for e in rows.iter().filter(|x| x.workload == r.workload) {
-            let time = if e.workload == "daveml_f16_aero_eval" {
+            let time = if e.workload.starts_with("daveml_f16_aero_eval") {
                 format!("{:.1} ns", e.min_s * 1e9)
             } else {
                 format!("{:.3} ms", e.min_s * 1e3)
