@@ -629,6 +629,8 @@ pub(crate) enum Op {
 #[derive(Clone, Debug, PartialEq)]
 pub(crate) struct Program {
     code: Vec<Op>,
+    /// The most operands that wait at once while it runs (the stack it needs).
+    depth: usize,
 }
 
 impl Program {
@@ -640,14 +642,29 @@ impl Program {
             deepest: 0,
         };
         p.emit(e);
-        (p.deepest <= PROGRAM_STACK).then_some(Self { code: p.code })
+        (p.deepest <= PROGRAM_STACK).then_some(Self {
+            code: p.code,
+            depth: p.deepest,
+        })
     }
 
     /// Value, reading variables from `v`.
     #[inline]
     pub(crate) fn eval(&self, v: &[f64]) -> f64 {
+        // On a stack no larger than the program needs: it is cleared at every evaluation, and
+        // most calculations are short sums of products that need three or four slots
+        // (clearing 32 every time took 5 % of the F-16's time natively, 9 % in wasm).
+        match self.depth {
+            0..=4 => self.run::<4>(v),
+            5..=8 => self.run::<8>(v),
+            _ => self.run::<PROGRAM_STACK>(v),
+        }
+    }
+
+    #[inline]
+    fn run<const N: usize>(&self, v: &[f64]) -> f64 {
         let code = &self.code[..];
-        let mut stack = [0.0f64; PROGRAM_STACK];
+        let mut stack = [0.0f64; N];
         let mut sp = 0usize;
         let mut acc = 0.0f64;
         let mut pc = 0usize;
@@ -987,6 +1004,20 @@ mod tests {
             );
         }
         assert!(Program::compile(&e).is_none());
+        // Just within, and at the sizes each stack the evaluator picks holds.
+        for levels in [2, 3, 4, 7, 8, PROGRAM_STACK - 1] {
+            let mut e = Expr::Var(0);
+            for _ in 0..levels {
+                e = Expr::F2(
+                    F2::Sub,
+                    Box::new(Expr::Var(1)),
+                    Box::new(Expr::F1(F1::Neg, Box::new(e))),
+                );
+            }
+            let p = Program::compile(&e).unwrap();
+            assert_eq!(p.depth, levels + 1, "{levels} levels");
+            assert!(same(p.eval(&[1.5, 0.25]), e.eval(&[1.5, 0.25])));
+        }
         // Leaning the other way it needs no stack at all.
         let mut e = Expr::Var(0);
         for _ in 0..2 * PROGRAM_STACK {
