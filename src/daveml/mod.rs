@@ -1124,36 +1124,57 @@ fn check_unused_table(ctx: &Ctx, table: Node, breakpoints: &HashMap<String, (Vec
     Ok(())
 }
 
-/// Refuse an internal DTD subset that declares attribute defaults (`<!ATTLIST …>`): the XML
-/// parser does not apply them, so an attribute the file leaves to its DTD would read as
-/// aloft's default (DAVE-ML's own) instead of the one the file declares. Entities declared
-/// there are expanded as usual; an external DTD (NASA's files name DAVEfunc.dtd) is not read,
-/// and aloft's defaults are that DTD's.
+/// Refuse an internal DTD subset that declares attribute defaults (`<!ATTLIST …>` with a
+/// default value, `"…"` or `#FIXED "…"`): the XML parser does not apply them, so an attribute
+/// the file leaves to its DTD would read as aloft's default (DAVE-ML's own) instead of the
+/// one the file declares. Declarations without a default (`#IMPLIED`, `#REQUIRED`) change
+/// nothing and pass; entities declared there are expanded as usual; an external DTD (NASA's
+/// files name DAVEfunc.dtd) is not read, and aloft's defaults are that DTD's. One pass over
+/// the prolog, skipping comments, processing instructions and quoted strings as XML does.
 fn check_no_attribute_defaults(ctx: &Ctx, root: Node) -> Result<()> {
-    let mut prolog = &ctx.text[..root.range().start];
-    let mut offset = 0;
-    loop {
-        let comment = prolog.find("<!--");
-        let attlist = prolog.find("<!ATTLIST");
-        match (comment, attlist) {
-            (Some(c), Some(a)) if c < a => {
-                // Skip the comment (an ATTLIST written inside one declares nothing).
-                let end = prolog[c..].find("-->").map_or(prolog.len(), |e| c + e + 3);
-                offset += end;
-                prolog = &prolog[end..];
+    let prolog = &ctx.text.as_bytes()[..root.range().start];
+    let skip_to = |from: usize, end: &[u8]| {
+        prolog[from..]
+            .windows(end.len())
+            .position(|w| w == end)
+            .map_or(prolog.len(), |p| from + p + end.len())
+    };
+    let mut i = 0;
+    while i < prolog.len() {
+        let rest = &prolog[i..];
+        if rest.starts_with(b"<!--") {
+            i = skip_to(i + 4, b"-->");
+        } else if rest.starts_with(b"<?") {
+            i = skip_to(i + 2, b"?>");
+        } else if rest[0] == b'"' || rest[0] == b'\'' {
+            i = skip_to(i + 1, &rest[..1]);
+        } else if rest.starts_with(b"<!ATTLIST") {
+            // To the declaration's end, outside quotes: a quote there is a default value.
+            let start = i;
+            let mut has_default = false;
+            i += 9;
+            while i < prolog.len() && prolog[i] != b'>' {
+                if prolog[i] == b'"' || prolog[i] == b'\'' {
+                    has_default = true;
+                    i = skip_to(i + 1, &prolog[i..=i]);
+                } else {
+                    i += 1;
+                }
             }
-            (_, Some(a)) => {
+            if has_default {
                 return Err(Error::Model {
                     file: ctx.source.clone(),
-                    line: line_of(ctx.text, offset + a),
-                    message: "the internal DTD declares attribute defaults (<!ATTLIST …>), which \
-                              aloft does not apply: write those attributes on the elements"
+                    line: line_of(ctx.text, start),
+                    message: "the internal DTD declares attribute defaults (<!ATTLIST … \"…\">), \
+                              which aloft does not apply: write those attributes on the elements"
                         .into(),
                 });
             }
-            _ => return Ok(()),
+        } else {
+            i += 1;
         }
     }
+    Ok(())
 }
 
 /// Elements whose text is their content; text anywhere else (outside metadata and the file
@@ -1768,6 +1789,31 @@ mod tests {
         );
         assert_eq!(dtd("<!ENTITY one \"1\">").unwrap().initial_values(), vec![1.0]);
         assert!(dtd("<!ENTITY one \"1\"><!-- <!ATTLIST x y CDATA \"z\"> -->").is_ok());
+        // Comments, processing instructions and quoted strings are skipped as XML does: a
+        // "<!--" inside one hides nothing, an ATTLIST inside one declares nothing.
+        let attlist = "<!ATTLIST independentVarRef extrapolate CDATA \"both\">";
+        for hiding in ["<!ENTITY q \"<!--\">", "<?note <!-- ?>", "<!ENTITY r '<!--'>"] {
+            let e = dtd(&format!("<!ENTITY one \"1\">{hiding}\n{attlist}"))
+                .unwrap_err()
+                .to_string();
+            assert!(
+                e.contains("line 4: the internal DTD declares attribute defaults"),
+                "{hiding}: {e}"
+            );
+        }
+        for harmless in [
+            "<!--> <!ATTLIST x y CDATA \"z\"> -->",
+            "<!ENTITY n \"<!ATTLIST x y CDATA 'z'>\">",
+            "<?x <!ATTLIST x y CDATA \"z\"> ?>",
+            "<!ATTLIST variableDef note CDATA #IMPLIED other CDATA #REQUIRED>",
+        ] {
+            assert!(
+                dtd(&format!("<!ENTITY one \"1\">{harmless}")).is_ok(),
+                "{harmless}"
+            );
+        }
+        // #FIXED is a default too.
+        assert!(dtd("<!ENTITY one \"1\">\n<!ATTLIST function name CDATA #FIXED \"f\">").is_err());
     }
 
     #[test]

@@ -353,11 +353,12 @@ fn native_batch(s: &Scenario, runs: usize) -> Result<Vec<Row>, String> {
     .collect())
 }
 
-/// The cost of one evaluation of NASA's F-16 aerodynamics (F16_aero.dml, 18 tables), over
-/// inputs that sweep its range: `daveml_f16_aero_eval` with each evaluation's inputs far from
-/// the last's and no search hints (every table search starts from nothing), and
-/// `daveml_f16_aero_eval_near` with the inputs moving slowly and the hints a vehicle keeps
-/// ([`aloft::daveml::Model::evaluate_hinted`]), as in a simulation's successive stages.
+/// The cost of one evaluation of NASA's F-16 aerodynamics (F16_aero.dml, 18 tables), its
+/// inputs set from vectors made before the timing: `daveml_f16_aero_eval` with each
+/// evaluation's inputs far from the last's (a scrambled sweep of the range) and no search
+/// hints, `daveml_f16_aero_eval_near` with the inputs moving slowly through the range and the
+/// hints a vehicle keeps ([`aloft::daveml::Model::evaluate_hinted`]), as a simulation's
+/// successive stages evaluate it.
 fn daveml_eval(nesc: &Path, runs: usize) -> Result<Vec<Row>, String> {
     let path = nesc.join("All_models/F16_package/F16_S119_source/F16_aero.dml");
     let text = std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -365,7 +366,18 @@ fn daveml_eval(nesc: &Path, runs: usize) -> Result<Vec<Row>, String> {
     let inputs: Vec<usize> = (0..model.variables().len())
         .filter(|&i| model.variables()[i].is_input())
         .collect();
-    let n = 200_000u64;
+    // Points of the sweep, each input offset from the others; the far row visits them
+    // scrambled (389 is prime to 4096), the near row in order.
+    const POINTS: usize = 4096;
+    let points: Vec<Vec<f64>> = (0..POINTS)
+        .map(|p| {
+            let x = p as f64 / POINTS as f64;
+            (0..inputs.len())
+                .map(|j| -10.0 + 50.0 * ((x + 0.37 * j as f64) % 1.0))
+                .collect()
+        })
+        .collect();
+    let n = 200_000usize;
     let mut rows = Vec::new();
     for near in [false, true] {
         let mut values = model.initial_values();
@@ -374,13 +386,9 @@ fn daveml_eval(nesc: &Path, runs: usize) -> Result<Vec<Row>, String> {
         for _ in 0..runs {
             let t0 = Instant::now();
             for k in 0..n {
-                let x = if near {
-                    (k % 200_000) as f64 / 200_000.0
-                } else {
-                    (k % 997) as f64 / 997.0
-                };
-                for (j, &i) in inputs.iter().enumerate() {
-                    values[i] = -10.0 + 50.0 * ((x + 0.37 * j as f64) % 1.0);
+                let p = if near { k % POINTS } else { (k * 389) % POINTS };
+                for (&i, &x) in inputs.iter().zip(&points[p]) {
+                    values[i] = x;
                 }
                 if near {
                     model.evaluate_hinted(&mut values, &mut hints);
