@@ -140,15 +140,11 @@ pub struct Model {
     vars: Vec<Variable>,
     calcs: Vec<Option<Expr>>,
     tables: Vec<Table>,
-    /// Table index of each function output variable.
-    table_of: Vec<Option<usize>>,
     /// Computed variables in dependency order.
     order: Vec<usize>,
     /// Inputs and constants with limits (a constant's value may be set from outside):
     /// (variable, min, max).
     input_limits: Vec<(usize, f64, f64)>,
-    /// Limits of every variable (±∞ without).
-    limits: Vec<(f64, f64)>,
     /// What [`Model::evaluate`] does, in `order`: each computed variable with how it is
     /// computed and its limits, in one list (one pass over contiguous memory).
     steps: Vec<Step>,
@@ -612,10 +608,8 @@ impl Model {
             vars,
             calcs,
             tables,
-            table_of,
             order,
             input_limits,
-            limits,
             steps,
             hint_slots,
             shots: Vec::new(),
