@@ -1016,30 +1016,8 @@ fn compile_function(
             ),
         ));
     }
-    let Some(expected) = axes
-        .iter()
-        .try_fold(1usize, |n, a| n.checked_mul(a.breakpoints.len()))
-    else {
-        let shape: Vec<String> = axes.iter().map(|a| a.breakpoints.len().to_string()).collect();
-        return Err(ctx.err(
-            at,
-            format!(
-                "function {fname}: its breakpoints ({}) make a table larger than can be addressed",
-                shape.join(" x ")
-            ),
-        ));
-    };
-    if data.len() != expected {
-        let shape: Vec<String> = axes.iter().map(|a| a.breakpoints.len().to_string()).collect();
-        return Err(ctx.err(
-            at,
-            format!(
-                "function {fname}: the table has {} values, its breakpoints ({}) need {expected}",
-                data.len(),
-                shape.join(" x ")
-            ),
-        ));
-    }
+    let sizes: Vec<usize> = axes.iter().map(|a| a.breakpoints.len()).collect();
+    check_table_size(ctx, at, &format!("function {fname}"), &sizes, data.len())?;
     Ok(Table::new(axes, data, output))
 }
 
@@ -1082,19 +1060,12 @@ fn gridded_body<'a, 'i>(
 fn check_unused_table(ctx: &Ctx, table: Node, breakpoints: &HashMap<String, (Vec<f64>, Node)>) -> Result<()> {
     let id = table.attribute("gtID").unwrap_or("(no gtID)");
     let (bp_ids, data_node) = gridded_body(ctx, table)?;
-    let mut expected = 1usize;
-    let mut shape = Vec::new();
+    let mut sizes = Vec::new();
     for (b, bp) in &bp_ids {
         let (values, _) = breakpoints
             .get(*bp)
             .ok_or_else(|| ctx.err(*b, format!("bpRef {bp}: no breakpointDef has that bpID")))?;
-        shape.push(values.len().to_string());
-        expected = expected.checked_mul(values.len()).ok_or_else(|| {
-            ctx.err(
-                table,
-                format!("griddedTableDef {id}: its breakpoints make a table larger than can be addressed"),
-            )
-        })?;
+        sizes.push(values.len());
     }
     if bp_ids.is_empty() || bp_ids.len() > MAX_DIMS {
         return Err(ctx.err(
@@ -1106,12 +1077,29 @@ fn check_unused_table(ctx: &Ctx, table: Node, breakpoints: &HashMap<String, (Vec
         ));
     }
     let n = numbers(ctx, data_node)?.len();
-    if n != expected {
+    check_table_size(ctx, data_node, &format!("griddedTableDef {id}"), &sizes, n)
+}
+
+/// That a table of `values` values fits breakpoint sets of `sizes` (the last varying
+/// fastest): their product, which must be addressable, is its number of values. `what`
+/// names the table in the message, which is placed at `at`.
+fn check_table_size(ctx: &Ctx, at: Node, what: &str, sizes: &[usize], values: usize) -> Result<()> {
+    let shape = || sizes.iter().map(usize::to_string).collect::<Vec<_>>().join(" x ");
+    let Some(expected) = sizes.iter().try_fold(1usize, |n, &k| n.checked_mul(k)) else {
         return Err(ctx.err(
-            data_node,
+            at,
             format!(
-                "griddedTableDef {id}: the table has {n} values, its breakpoints ({}) need {expected}",
-                shape.join(" x ")
+                "{what}: its breakpoints ({}) make a table larger than can be addressed",
+                shape()
+            ),
+        ));
+    };
+    if values != expected {
+        return Err(ctx.err(
+            at,
+            format!(
+                "{what}: the table has {values} values, its breakpoints ({}) need {expected}",
+                shape()
             ),
         ));
     }
