@@ -726,35 +726,15 @@ fn a_model_that_stops_being_finite_inside_a_step_is_named() {
     // with no otherwise: NaN below). The launch at 1414 ft/s slows through 1300 ft/s within a
     // few seconds; a stage of that step is below it before the step's start is, so the
     // variable is found by replaying the step, and named with the stage's time.
-    let nasa = std::fs::read_to_string(support::nesc_dir().join("All_models/cannonball_aero.dml")).unwrap();
-    let math = "<math xmlns=\"http://www.w3.org/1998/Math/MathML\"><piecewise><piece><cn>0.1</cn>\
-        <apply><gt/><ci>VT</ci><cn>1300</cn></apply></piece></piecewise></math>";
-    let edited = nasa.replacen(
-        "<variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\" initialValue=\"0.1\">",
-        &format!(
-            "<variableDef name=\"trueAirspeed\" varID=\"VT\" units=\"ft_s\"><isInput/></variableDef>\n\
-             <variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\"><calculation>{math}</calculation>"
-        ),
-        1,
-    );
-    assert_ne!(edited, nasa);
-    let nasa_files = support::models();
-    let files = move |r: &str| {
-        if r == "gap.dml" {
-            Ok(edited.clone())
-        } else {
-            aloft::scenario::Files::read(&nasa_files, r)
-        }
-    };
-    let mut v = base();
-    v["vehicle"]["models"][1]["dml"] = "gap.dml".into();
+    let (v, files) = edited_aero(drag_only_above("0.1", "1300"));
     let mut sim = Simulation::new(Scenario::from_value(&v, &files).unwrap()).unwrap();
     let e = sim.run().unwrap_err().to_string();
     let t = sim.time();
     assert!(t > 0.5 && t < 30.0, "{e}");
     assert!(
-        e.contains("the vehicle model is not finite at gap.dml variable CD (totalCoefficientOfDrag, line")
-            && e.contains(", in the step's stage at t = "),
+        e.contains(
+            "the vehicle model is not finite at edited_aero.dml variable CD (totalCoefficientOfDrag, line"
+        ) && e.contains(", in the step's stage at t = "),
         "{e}"
     );
     // The stage is inside the step after the last good state.
@@ -778,24 +758,7 @@ fn a_state_that_overflows_is_not_blamed_on_a_model_variable_it_made_non_finite()
     // of the airspeed): the first stage's drag overflows the state, and the later stages'
     // airspeed is not finite, so the piecewise of it is not either. That is the overflow's
     // doing, not the model's: no variable is named.
-    let nasa = std::fs::read_to_string(support::nesc_dir().join("All_models/cannonball_aero.dml")).unwrap();
-    let math = "<math xmlns=\"http://www.w3.org/1998/Math/MathML\"><piecewise><piece><cn>1e200</cn>\
-        <apply><gt/><ci>VT</ci><cn>1</cn></apply></piece></piecewise></math>";
-    let edited = nasa.replacen(
-        "<variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\" initialValue=\"0.1\">",
-        &format!(
-            "<variableDef name=\"trueAirspeed\" varID=\"VT\" units=\"ft_s\"><isInput/></variableDef>\n\
-             <variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\"><calculation>{math}</calculation>"
-        ),
-        1,
-    );
-    let nasa_files = support::models();
-    let files = move |r: &str| match r {
-        "overflow.dml" => Ok(edited.clone()),
-        _ => aloft::scenario::Files::read(&nasa_files, r),
-    };
-    let mut v = base();
-    v["vehicle"]["models"][1]["dml"] = "overflow.dml".into();
+    let (mut v, files) = edited_aero(drag_only_above("1e200", "1"));
     v["integrator"]["step"] = "1 s".into();
     v["output_step"] = "1 s".into();
     let mut sim = Simulation::new(Scenario::from_value(&v, &files).unwrap()).unwrap();
@@ -804,9 +767,9 @@ fn a_state_that_overflows_is_not_blamed_on_a_model_variable_it_made_non_finite()
     assert!(!e.contains("the vehicle model is not finite"), "{e}");
 }
 
-/// The error of reading case 9 with NASA's cannonball_aero.dml edited by `edit` as its
-/// aerodynamics.
-fn edited_aero_error(edit: impl Fn(&str) -> String) -> String {
+/// Case 9 with NASA's cannonball_aero.dml edited by `edit` as its aerodynamics (read as
+/// `edited_aero.dml`), and the files to read it with.
+fn edited_aero(edit: impl Fn(&str) -> String) -> (Value, impl aloft::scenario::Files) {
     let nasa = std::fs::read_to_string(support::nesc_dir().join("All_models/cannonball_aero.dml")).unwrap();
     let edited = edit(&nasa);
     assert_ne!(edited, nasa, "the edit changed the file");
@@ -820,9 +783,35 @@ fn edited_aero_error(edit: impl Fn(&str) -> String) -> String {
     };
     let mut v = base();
     v["vehicle"]["models"][1]["dml"] = "edited_aero.dml".into();
+    (v, files)
+}
+
+/// The error of reading case 9 with NASA's cannonball_aero.dml edited by `edit` as its
+/// aerodynamics.
+fn edited_aero_error(edit: impl Fn(&str) -> String) -> String {
+    let (v, files) = edited_aero(edit);
     match Scenario::from_value(&v, &files) {
         Ok(_) => panic!("the edited model was accepted"),
         Err(e) => e.to_string(),
+    }
+}
+
+/// An edit of cannonball_aero.dml making its drag coefficient `cd` where the true airspeed
+/// is above `above` ft/s, and nothing (a piecewise with no otherwise: NaN) elsewhere.
+fn drag_only_above(cd: &'static str, above: &'static str) -> impl Fn(&str) -> String {
+    move |text| {
+        let math = format!(
+            "<math xmlns=\"http://www.w3.org/1998/Math/MathML\"><piecewise><piece><cn>{cd}</cn>\
+             <apply><gt/><ci>VT</ci><cn>{above}</cn></apply></piece></piecewise></math>"
+        );
+        text.replacen(
+            "<variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\" initialValue=\"0.1\">",
+            &format!(
+                "<variableDef name=\"trueAirspeed\" varID=\"VT\" units=\"ft_s\"><isInput/></variableDef>\n\
+                 <variableDef name=\"totalCoefficientOfDrag\" varID=\"CD\" units=\"nd\"><calculation>{math}</calculation>"
+            ),
+            1,
+        )
     }
 }
 

@@ -994,26 +994,20 @@ mod tests {
 
     #[test]
     fn an_expression_too_deep_for_the_program_stack_keeps_its_tree() {
-        // ((((x - (x - (x - ...)))): each level waits for the next, one operand per level.
-        let mut e = Expr::Var(0);
-        for _ in 0..PROGRAM_STACK {
-            e = Expr::F2(
-                F2::Sub,
-                Box::new(Expr::Var(0)),
-                Box::new(Expr::F1(F1::Neg, Box::new(e))),
-            );
-        }
-        assert!(Program::compile(&e).is_none());
-        // Just within, and at the sizes each stack the evaluator picks holds.
-        for levels in [2, 3, 4, 7, 8, PROGRAM_STACK - 1] {
-            let mut e = Expr::Var(0);
-            for _ in 0..levels {
-                e = Expr::F2(
+        // y - -(y - -(y - ... x)): each level waits for the next, one operand per level.
+        let nested = |levels: usize| {
+            (0..levels).fold(Expr::Var(0), |e, _| {
+                Expr::F2(
                     F2::Sub,
                     Box::new(Expr::Var(1)),
                     Box::new(Expr::F1(F1::Neg, Box::new(e))),
-                );
-            }
+                )
+            })
+        };
+        assert!(Program::compile(&nested(PROGRAM_STACK)).is_none());
+        // Just within, and at the sizes each stack the evaluator picks holds.
+        for levels in [2, 3, 4, 7, 8, PROGRAM_STACK - 1] {
+            let e = nested(levels);
             let p = Program::compile(&e).unwrap();
             assert_eq!(p.depth, levels + 1, "{levels} levels");
             assert!(same(p.eval(&[1.5, 0.25]), e.eval(&[1.5, 0.25])));
