@@ -23,7 +23,9 @@
 //! What is not (an error naming the element and its line, never a silent zero):
 //! `ungriddedTableDef` (no NESC model uses one, and DAVE-ML leaves its interpolation to the
 //! implementer), spline interpolation, MathML elements other than the ones above, text
-//! where no element reads text, attribute defaults declared in an internal DTD. Metadata (`fileHeader`, `description`, `provenance`,
+//! where no element reads text, attribute defaults declared in an internal DTD, an element in
+//! a namespace other than DAVE-ML 2.0's or MathML's (or MathML's outside `<math>`; an element
+//! without one reads as DAVE-ML). Metadata (`fileHeader`, `description`, `provenance`,
 //! `uncertainty`) is skipped. A top-level `griddedTableDef` that no function uses is still
 //! checked (breakpoint sets, numbers, size).
 
@@ -372,6 +374,7 @@ impl Model {
             ));
         }
         check_no_attribute_defaults(&ctx, root)?;
+        check_namespaces(&ctx, root)?;
         let mut header = None;
         let mut var_nodes = Vec::new();
         // Each breakpoint set with its breakpointDef (whose units it is written in).
@@ -1159,6 +1162,47 @@ fn check_no_attribute_defaults(ctx: &Ctx, root: Node) -> Result<()> {
     Ok(())
 }
 
+/// DAVE-ML 2.0's namespace (the one NASA's files declare).
+const DAVEML_NS: &str = "http://daveml.org/2010/DAVEML";
+/// MathML's namespace, for the content of `<math>`.
+const MATHML_NS: &str = "http://www.w3.org/1998/Math/MathML";
+
+/// Refuse an element in a namespace that is not DAVE-ML's or MathML's (`<x:variableDef
+/// xmlns:x="urn:other">` is not a DAVE-ML variable, though it has the name), and a MathML
+/// element outside `<math>`. Elements are otherwise matched by local name: an element without
+/// a namespace is read as DAVE-ML, and `<math>`'s content as MathML whichever of the two it is
+/// in (a file that leaves `<math>`'s namespace to the external DTD puts it in DAVE-ML's). What
+/// is under the file header and the metadata elements is not read and not checked.
+fn check_namespaces(ctx: &Ctx, root: Node) -> Result<()> {
+    let mut todo = vec![(root, false)];
+    while let Some((n, in_math)) = todo.pop() {
+        let ns = n.tag_name().namespace();
+        let ok = match ns {
+            None => true,
+            Some(DAVEML_NS) => true,
+            Some(MATHML_NS) => in_math || name(n) == "math",
+            Some(_) => false,
+        };
+        if !ok {
+            let ns = ns.unwrap_or_default();
+            let whose = if ns == MATHML_NS {
+                "MathML's, outside <math>".to_string()
+            } else {
+                format!("\"{ns}\", neither DAVE-ML's nor MathML's")
+            };
+            return Err(ctx.err(n, format!("element <{}> is in the namespace {whose}", name(n))));
+        }
+        if is_metadata(n) || name(n) == "fileHeader" {
+            continue;
+        }
+        let in_math = in_math || name(n) == "math";
+        // Reversed, so that the first faulty element in the file is the one named.
+        let children: Vec<Node> = elements(n).collect();
+        todo.extend(children.into_iter().rev().map(|c| (c, in_math)));
+    }
+    Ok(())
+}
+
 /// Elements whose text is their content; text anywhere else (outside metadata and the file
 /// header) would be dropped, so it is an error.
 const TEXT_ELEMENTS: &[&str] = &[
@@ -1824,6 +1868,55 @@ mod tests {
         assert!(model(
             "<fileHeader><author name=\"A\"><address>1 Main St</address></author><fileVersion>2</fileVersion></fileHeader>\n\
              <variableDef varID=\"a\" units=\"nd\" initialValue=\"1\"><description>free <b>text</b></description></variableDef>"
+        )
+        .is_ok());
+    }
+
+    #[test]
+    fn elements_in_other_namespaces_are_refused() {
+        let err = |body: &str| model(body).unwrap_err().to_string();
+        // A foreign element with a DAVE-ML name is not DAVE-ML.
+        let e = err("<x:variableDef xmlns:x=\"urn:other\" varID=\"a\" units=\"nd\" initialValue=\"1\"/>");
+        assert!(
+            e.contains("t.dml: line 3: element <variableDef> is in the namespace \"urn:other\", neither DAVE-ML's nor MathML's"),
+            "{e}"
+        );
+        // Inside MathML too, and the first in the file is named.
+        let calc = |inner: &str| {
+            format!("<variableDef varID=\"a\" units=\"nd\"><calculation><math {MATH}>{inner}</math></calculation></variableDef>")
+        };
+        let e = err(&calc("<apply><plus/><cn>1</cn>\n<y:cn xmlns:y=\"urn:y\">2</y:cn><z:cn xmlns:z=\"urn:z\">3</z:cn></apply>"));
+        assert!(
+            e.contains("line 4: element <cn> is in the namespace \"urn:y\""),
+            "{e}"
+        );
+        // MathML outside <math>.
+        let e = err(&format!(
+            "<variableDef {MATH} varID=\"a\" units=\"nd\" initialValue=\"1\"/>"
+        ));
+        assert!(
+            e.contains("element <variableDef> is in the namespace MathML's, outside <math>"),
+            "{e}"
+        );
+        // No namespace reads as DAVE-ML, and <math> in DAVE-ML's (left to the DTD) as MathML;
+        // what is under metadata is not read.
+        let m = Model::parse(
+            "<DAVEfunc><variableDef varID=\"a\" units=\"nd\"><calculation><math><apply><plus/><cn>1</cn><cn>2</cn></apply></math></calculation></variableDef></DAVEfunc>",
+            "plain.dml",
+        )
+        .unwrap();
+        let value = |m: &Model| {
+            let mut v = m.initial_values();
+            m.evaluate(&mut v);
+            v[0]
+        };
+        assert_eq!(value(&m), 3.0);
+        assert_eq!(
+            value(&model(&calc("<apply><plus/><cn>1</cn><cn>2</cn></apply>")).unwrap()),
+            3.0
+        );
+        assert!(model(
+            "<variableDef varID=\"a\" units=\"nd\" initialValue=\"1\"><description>see <h:b xmlns:h=\"urn:h\">this</h:b></description></variableDef>"
         )
         .is_ok());
     }
