@@ -36,9 +36,12 @@ function guard(cls) {
     }
     Object.defineProperty(proto, key, d);
   }
-  // free() twice is harmless: the second does nothing.
+  // free() twice is harmless: the second does nothing. The bindings make Symbol.dispose
+  // (a using block's end) the unguarded free, so it becomes this one too: disposing of a
+  // freed object would otherwise enter wasm with the handle 0.
   const free = proto.free;
   proto.free = function () { if (this instanceof cls && this.__wbg_ptr !== 0) free.call(this); };
+  if (typeof Symbol.dispose === "symbol" && Symbol.dispose in proto) proto[Symbol.dispose] = proto.free;
 }
 
 // Simulation.observe(out) without most of the boundary's fixed cost, which for a vehicle

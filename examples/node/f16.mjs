@@ -42,4 +42,4 @@ while (sim.time < sim.duration) {
   }
 }
 console.log(`final altitude ${(sim.state().altitude_m / FT).toFixed(1)} ft (target ${target} ft)`);
-sim.free(); // wasm memory is not garbage-collected: free what you create
+sim.free(); // free what you create: the garbage collector does not see wasm memory's size

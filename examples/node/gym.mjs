@@ -99,7 +99,7 @@ export class F16AltitudeEnv {
   }
 
   close() {
-    this.sim.free(); // wasm memory is not garbage-collected
+    this.sim.free(); // give its wasm memory back now
   }
 }
 

@@ -7,7 +7,7 @@ import path from "node:path";
 import { fileURLToPath } from "node:url";
 
 import {
-  Simulation, caseIds, caseScenario, caseFolder, caseModelFiles, verifyCase, formatReport, reportJson, toolFromFileName,
+  Batch, Simulation, caseIds, caseScenario, caseFolder, caseModelFiles, verifyCase, formatReport, reportJson, toolFromFileName,
 } from "../../pkg/index.js";
 import { caseFiles, caseModels, dataDir } from "../../examples/node/nasa.mjs";
 
@@ -177,6 +177,18 @@ test("free() closes a simulation clearly; a second free() does nothing", () => {
   assert.throws(() => sim.step(), /^Error: Simulation\.step: this Simulation has been freed/);
   sim.free();
   assert.throws(() => Simulation.prototype.step.call({}), /Simulation\.step: called on something that is not a Simulation/);
+  // Disposing of a freed object (a using block whose object was freed inside it) does
+  // nothing either, however often: it used to enter wasm with a null handle, and after some
+  // ten thousand times every object of the module failed.
+  for (const obj of [fromCase("01"), new Batch(caseScenario("09"), models("09"), 2)]) {
+    obj.free();
+    for (let i = 0; i < 20_000; i++) obj[Symbol.dispose]();
+  }
+  const live = fromCase("09");
+  live.run();
+  assert.equal(live.digest(), JSON.parse(readFileSync(path.join(root, "tests/golden/digests.json"), "utf8"))["09"].split(" ")[0]);
+  live[Symbol.dispose]();
+  assert.throws(() => live.time, /has been freed/);
 });
 
 test("ten thousand failing calls with hostile arguments leave the module working", () => {
