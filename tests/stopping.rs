@@ -258,3 +258,91 @@ fn bad_stop_conditions_name_the_field() {
     s.reset();
     assert!(s.stop().is_none());
 }
+
+/// NASA's F-16 of case 11 with these events, flown by `method`.
+fn f16_with_events(events: Value, method: &str) -> Simulation {
+    let mut v: Value = serde_json::from_str(aloft::cases::json("11").unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("verification");
+    v["events"] = events;
+    if method == "dopri5" {
+        v["integrator"] = json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 });
+    }
+    Simulation::new(Scenario::from_value(&v, &support::models()).unwrap()).unwrap()
+}
+
+#[test]
+fn an_event_that_cannot_be_applied_stops_the_run_where_it_is() {
+    // An `add` that would make an input infinite: the run stops at the event's time with the
+    // state it reached, recorded, and says why; it used to return an error without stopping,
+    // so that RK4 retried the event at every step (dropping their samples), Dormand–Prince
+    // never got past it, and a batch counted the simulation as running.
+    let events = json!([
+        { "at": "0.2 s", "set": { "lateralDeviationError": "1.7e308 ft" } },
+        { "at": "0.5 s", "add": { "lateralDeviationError": "1e308 ft" } }
+    ]);
+    for method in ["rk4", "dopri5"] {
+        let mut s = f16_with_events(events.clone(), method);
+        let e = s.run().unwrap_err().to_string();
+        assert!(
+            e.contains("event at t = 0.5 s: adding 1e308 to lateralDeviationError (1.7e308) is not finite; the run is kept to t = 0.5 s, before the event"),
+            "{method}: {e}"
+        );
+        let stop = s.stop().unwrap_or_else(|| panic!("{method}: no stop"));
+        assert_eq!(
+            (stop.reason, stop.time, s.time()),
+            (StopReason::NonFinite, 0.5, 0.5),
+            "{method}"
+        );
+        assert_eq!(*s.recorder().time().last().unwrap(), 0.5, "{method}");
+        assert_eq!(s.recorder().len(), 6, "{method}: the samples at 0, 0.1, …, 0.5");
+        assert!(
+            s.step().unwrap_err().to_string().contains("the run stopped"),
+            "{method}"
+        );
+        let mut b = aloft::sim::Batch::new(s.scenario().clone(), 2).unwrap();
+        for _ in 0..100 {
+            b.step();
+        }
+        assert_eq!(b.step(), 0, "{method}: both members stop at the event");
+        assert_eq!(b.stop(1).unwrap().time, 0.5, "{method}");
+    }
+}
+
+#[test]
+fn an_rk4_event_is_applied_at_the_step_its_time_rounds_to_even_the_first() {
+    // 1e-12 s is step 0 of a 0.01 s grid (within rounding of it, so accepted): the event is
+    // applied at the start, before the first sample, as the later steps would judge it.
+    let mut s = f16_with_events(
+        json!([{ "at": "1e-12 s", "set": { "pilotControl_throttle": 0.9 } }]),
+        "rk4",
+    );
+    assert_eq!(s.input("pilotControl_throttle").unwrap(), 0.9);
+    assert_eq!(
+        s.recorder().channel("pilotControl_throttle_frac").map(|c| c[0]),
+        Some(0.9)
+    );
+    s.step().unwrap();
+    s.reset();
+    assert_eq!(s.input("pilotControl_throttle").unwrap(), 0.9, "after reset too");
+    // Dormand–Prince applies it at its time.
+    let mut s = f16_with_events(
+        json!([{ "at": "1e-12 s", "set": { "pilotControl_throttle": 0.9 } }]),
+        "dopri5",
+    );
+    assert_ne!(s.input("pilotControl_throttle").unwrap(), 0.9);
+    s.step().unwrap();
+    assert_eq!(s.input("pilotControl_throttle").unwrap(), 0.9);
+}
+
+#[test]
+fn a_dormand_prince_step_goes_to_the_next_output_time_from_anywhere() {
+    let mut v = dropped("1000 ft");
+    v["integrator"] = json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 });
+    let mut s = sim(&v);
+    // Just short of 0.4 s: the next output time is 0.4 s, not 0.5 s.
+    s.run_until(0.399_999_999_95).unwrap();
+    s.step().unwrap();
+    assert_eq!(s.time(), 0.4);
+    s.step().unwrap();
+    assert_eq!(s.time(), 0.5);
+}

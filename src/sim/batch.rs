@@ -238,7 +238,9 @@ impl Batch {
         let mut running = 0;
         for s in &mut self.sims {
             if s.stop().is_none() {
-                // A failure stops that simulation; its stop says why.
+                // A failure that ends the run (a non-finite state, an event that cannot be
+                // applied) stops that simulation, and its stop says why; memory running out
+                // for a sample leaves it running, the sample pending.
                 let _ = s.step();
                 running += usize::from(s.stop().is_none());
             }

@@ -257,6 +257,16 @@ impl Simulation {
         Ok(sim)
     }
 
+    /// Whether an event at `at` s is due at the start: at t = 0, or with RK4 at step 0 (an RK4
+    /// event is applied at the step its time rounds to, as the steps after the start judge it,
+    /// and validation keeps that within rounding of its time).
+    fn due_at_start(&self, at: f64) -> bool {
+        match &self.stepper {
+            Stepper::Rk4 { h, .. } => (at / h).round() as u64 == 0,
+            Stepper::Dopri { .. } => at == 0.0,
+        }
+    }
+
     /// Time, step count, integrator, recording and stop back to a run that has not started
     /// (the state is the caller's).
     fn rewind(&mut self) {
@@ -289,9 +299,11 @@ impl Simulation {
             None => None,
         };
         self.next_event = 0;
-        while self.next_event < self.scenario.events.len() && self.scenario.events[self.next_event].at == 0.0
+        while self.next_event < self.scenario.events.len()
+            && self.due_at_start(self.scenario.events[self.next_event].at)
         {
-            apply_event(&mut self.model.vehicle, &self.scenario.events[self.next_event])?;
+            apply_event(&mut self.model.vehicle, &self.scenario.events[self.next_event])
+                .map_err(Error::Simulation)?;
             self.next_event += 1;
         }
         let mut x = self.model.initial_state(&initial);
@@ -571,7 +583,12 @@ impl Simulation {
             let _ = self.model.vehicle.set_input_value(i, v);
         }
         self.model.set_disturbance(Disturbance::default());
-        self.next_event = self.scenario.events.iter().take_while(|e| e.at == 0.0).count();
+        self.next_event = self
+            .scenario
+            .events
+            .iter()
+            .take_while(|e| self.due_at_start(e.at))
+            .count();
         self.rewind();
         // The recorder held this sample before, so its memory is there.
         let _ = self.record_current();
@@ -659,8 +676,8 @@ impl Simulation {
             Stepper::Rk4 { .. } => self.step_rk4(),
             Stepper::Dopri { .. } => {
                 // To the next output time, on the decimal grid.
-                let dt = self.scenario.output_step;
-                let k = (self.t / dt + 1e-9).floor() as u64 + 1;
+                let k = self.first_output_from(self.t);
+                let k = k + u64::from(self.output_grid.at(k) <= self.t);
                 self.advance_dopri(self.output_grid.at(k))
             }
         }
@@ -765,6 +782,19 @@ impl Simulation {
         self.record(&o)
     }
 
+    /// Record the current state as a stopping run's final sample, at its time whatever the
+    /// output grid.
+    fn record_final(&mut self) -> Result<()> {
+        if !self.recorder.is_on() {
+            return Ok(());
+        }
+        let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
+        let next = self.next_output;
+        let r = self.record(&o);
+        self.next_output = next;
+        r
+    }
+
     /// The sample memory ran out for, if any.
     fn record_pending(&mut self) -> Result<()> {
         if self.pending_sample {
@@ -819,7 +849,18 @@ impl Simulation {
             if !due(e.at) {
                 break;
             }
-            apply_event(&mut self.model.vehicle, e)?;
+            if let Err(failed) = apply_event(&mut self.model.vehicle, e) {
+                // The run cannot go on as its scenario says: it stops at the state it has
+                // reached, which is its final sample, with the event not applied.
+                let recorded = self.record_final();
+                let t = self.t;
+                let e = self.stop_now(
+                    StopReason::NonFinite,
+                    format!("{failed}; the run is kept to t = {t} s, before the event"),
+                );
+                recorded?;
+                return Err(e);
+            }
             apply_state_event(&mut self.x[N_RIGID..], e);
             self.next_event += 1;
             applied = true;
@@ -1097,16 +1138,7 @@ impl Simulation {
         }
         self.x.copy_from_slice(&x);
         self.t = t;
-        let recorded = if self.recorder.is_on() {
-            let o = self.model.outputs_with(t, &x, self.recorder.needs());
-            // The final sample is recorded at the stop's time, whatever the output grid.
-            let next = self.next_output;
-            let r = self.record(&o);
-            self.next_output = next;
-            r
-        } else {
-            Ok(())
-        };
+        let recorded = self.record_final();
         if self.stopped.is_some() {
             // The recorder was full: that is the stop.
             return recorded;
@@ -1443,9 +1475,12 @@ fn apply_state_event(states: &mut [f64], e: &crate::scenario::Event) {
     }
 }
 
-/// Set and change the inputs an event names.
-fn apply_event(vehicle: &mut crate::vehicle::Vehicle, e: &crate::scenario::Event) -> Result<()> {
-    let fail = |m: String| Error::Simulation(format!("event at t = {} s: {m}", e.at));
+/// Set and change the inputs an event names; what is wrong when it cannot.
+fn apply_event(
+    vehicle: &mut crate::vehicle::Vehicle,
+    e: &crate::scenario::Event,
+) -> std::result::Result<(), String> {
+    let fail = |m: String| format!("event at t = {} s: {m}", e.at);
     // All or nothing: an `add` that would leave an input not finite fails before any input
     // changes (a partly applied event would be applied again, adding twice).
     for &(input, amount) in &e.add {
@@ -1457,7 +1492,11 @@ fn apply_event(vehicle: &mut crate::vehicle::Vehicle, e: &crate::scenario::Event
             .map_or(vehicle.input_values()[input], |&(_, v)| v);
         if !(base + amount).is_finite() {
             let name = &vehicle.inputs()[input].name;
-            return Err(fail(format!("adding {amount} to {name} ({base}) is not finite")));
+            return Err(fail(format!(
+                "adding {} to {name} ({}) is not finite",
+                crate::units::show(amount),
+                crate::units::show(base)
+            )));
         }
     }
     for &(input, value) in &e.set {
