@@ -575,6 +575,16 @@ fn the_f16_vehicle_refuses_inputs_in_the_wrong_units_and_events_off_the_step() {
         e.contains("events[1].at: 5.005 s is not a whole number of RK4 steps"),
         "{e}"
     );
+    // An input both varied and set from the trim: the flight quantity would overwrite what
+    // the solver varies, and the solver's value be reported.
+    let e = error_from(f16.clone(), |v| {
+        v["trim"]["vary"].as_array_mut().unwrap().push("equivalentAirspeedCommand".into());
+        v["trim"]["zero"] = json!(["u_dot", "w_dot", "q_dot", "p_dot"]);
+    });
+    assert!(
+        e.contains("trim.set_from_trim.equivalentAirspeedCommand: 'equivalentAirspeedCommand' is also in trim.vary: an input is either varied or set from the trim, not both"),
+        "{e}"
+    );
     let e = error_from(f16, |v| v["trim"]["zero"] = json!(["u_dot"]));
     assert!(
         e.contains("3 quantities vary but only 1 residuals are zeroed"),

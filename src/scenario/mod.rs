@@ -503,6 +503,14 @@ fn parse_trim(o: Obj, vehicle: &Vehicle) -> Result<TrimSpec> {
         for (input, v) in s.entries() {
             let path = s.path(input);
             let n = input_of(vehicle, input, &path)?;
+            if vary.contains(&TrimVariable::Input(n)) {
+                // The trim would vary it while the flight quantity overwrites it: the
+                // solver's value would be reported, not the one the model flies with.
+                return Err(Error::scenario(
+                    &path,
+                    format!("'{input}' is also in trim.vary: an input is either varied or set from the trim, not both"),
+                ));
+            }
             let signal_name = v.as_str().ok_or_else(|| {
                 Error::scenario(
                     &path,
