@@ -477,6 +477,28 @@ fn the_readme_example_trims_and_flies_nasas_f16() {
 }
 
 #[test]
+fn a_trim_that_fails_exits_1_and_still_answers_in_json() {
+    // The README's F-16 at 10 ft/s cannot fly level.
+    let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/f16_throttle_step.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(example).unwrap()).unwrap();
+    v["initial"]["velocity_ned"] = serde_json::json!(["10 ft/s", "0 ft/s", "0 ft/s"]);
+    let dir = std::env::temp_dir().join(format!("aloft-cli-trim-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("slow.json");
+    std::fs::write(&file, v.to_string()).unwrap();
+    let o = aloft(&["trim", file.to_str().unwrap(), "--json"]);
+    std::fs::remove_dir_all(&dir).unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let answer: serde_json::Value = serde_json::from_str(&stdout(&o)).expect("one JSON object");
+    let message = answer["error"].as_str().unwrap();
+    assert!(
+        message.contains("slow.json: simulation: trim cannot reach the tolerance"),
+        "{message}"
+    );
+    assert!(stderr(&o).contains(message), "{}", stderr(&o));
+}
+
+#[test]
 fn bench_json_rows_have_the_documented_fields_and_count_the_work_exactly() {
     let o = aloft(&[
         "bench",

@@ -96,11 +96,35 @@ fn a_trim_of_inputs_the_models_ignore_names_them() {
     let e = Simulation::new(scenario).unwrap_err().to_string();
     assert!(
         e.contains(
-            "(trimmedPilotControl_throttle, trimmedPilotControl_long have no effect on u_dot, w_dot, q_dot here: \
-             do the models use them in this configuration?)"
+            "(trimmedPilotControl_throttle, trimmedPilotControl_long have no effect on u_dot, w_dot, q_dot at these \
+             values: a limit further on in the models holds them (the vehicle cannot trim in this condition), or the \
+             models do not use them in this configuration)"
         ),
         "{e}"
     );
+}
+
+#[test]
+fn a_trim_keeps_the_pitch_within_90_degrees() {
+    // The same F-16 at 10 ft/s cannot fly level: the solver used to wander to a pitch of
+    // 810° and a throttle of 20; the pitch now stays within ±90°, and the trim fails there.
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/f16_throttle_step.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    v["initial"]["velocity_ned"] = serde_json::json!(["10 ft/s", "0 ft/s", "0 ft/s"]);
+    let scenario = aloft::scenario::Scenario::from_value(&v, &models()).unwrap();
+    let e = Simulation::new(scenario).unwrap_err().to_string();
+    assert!(e.contains("trim cannot reach the tolerance"), "{e}");
+    let pitch: f64 = e
+        .split("pitch = ")
+        .nth(1)
+        .unwrap()
+        .split(' ')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(pitch.abs() <= 90.0, "{e}");
 }
 
 #[test]

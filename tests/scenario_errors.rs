@@ -578,7 +578,10 @@ fn the_f16_vehicle_refuses_inputs_in_the_wrong_units_and_events_off_the_step() {
     // An input both varied and set from the trim: the flight quantity would overwrite what
     // the solver varies, and the solver's value be reported.
     let e = error_from(f16.clone(), |v| {
-        v["trim"]["vary"].as_array_mut().unwrap().push("equivalentAirspeedCommand".into());
+        v["trim"]["vary"]
+            .as_array_mut()
+            .unwrap()
+            .push("equivalentAirspeedCommand".into());
         v["trim"]["zero"] = json!(["u_dot", "w_dot", "q_dot", "p_dot"]);
     });
     assert!(

@@ -103,6 +103,18 @@ fn residuals(model: &mut Model, ic: &InitialConditions, spec: &TrimSpec) -> [f64
     [a_b.x, a_b.y, a_b.z, dx[10], dx[11], dx[12]]
 }
 
+/// The range a trim keeps a quantity in: pitch within ±90° and roll within ±180° (beyond
+/// them an Euler angle names an attitude it names already, and a solver that wanders there
+/// has lost the trim); inputs are free (a model limits them where it reads them).
+fn bounds(v: TrimVariable) -> (f64, f64) {
+    use std::f64::consts::{FRAC_PI_2, PI};
+    match v {
+        TrimVariable::Pitch => (-FRAC_PI_2, FRAC_PI_2),
+        TrimVariable::Roll => (-PI, PI),
+        TrimVariable::Input(_) => (f64::NEG_INFINITY, f64::INFINITY),
+    }
+}
+
 fn get(model: &Model, ic: &InitialConditions, v: TrimVariable) -> f64 {
     match v {
         TrimVariable::Pitch => ic.euler.y,
@@ -187,7 +199,26 @@ pub fn trim(model: &mut Model, ic: &mut InitialConditions, spec: &TrimSpec) -> R
                 TrimVariable::Input(k) => format!("{} = {x:.9}", model.vehicle.inputs()[*k].name),
             })
             .collect();
-        format!("residuals {}; at {}", res.join(", "), vals.join(", "))
+        let at_limit: Vec<String> = spec
+            .vary
+            .iter()
+            .zip(x)
+            .filter(|(&v, &x)| {
+                let (lo, hi) = bounds(v);
+                x == lo || x == hi
+            })
+            .map(|(v, x)| match v {
+                TrimVariable::Pitch => format!("pitch is at its limit, {} deg", x / DEG),
+                TrimVariable::Roll => format!("roll is at its limit, {} deg", x / DEG),
+                TrimVariable::Input(_) => unreachable!("inputs have no trim limits"),
+            })
+            .collect();
+        let limits = if at_limit.is_empty() {
+            String::new()
+        } else {
+            format!(" ({}: no trim within it)", at_limit.join(", "))
+        };
+        format!("residuals {}; at {}{limits}", res.join(", "), vals.join(", "))
     };
     // What the last Jacobian says about quantities that cannot move the residuals (an input
     // the models ignore in this configuration, say).
@@ -204,12 +235,16 @@ pub fn trim(model: &mut Model, ic: &mut InitialConditions, spec: &TrimSpec) -> R
             String::new()
         } else {
             let zeroed: Vec<&str> = spec.zero.iter().map(|&k| RESIDUALS[k]).collect();
+            let one = names.len() == 1;
             format!(
-                " ({} {} no effect on {} here: do the models use {} in this configuration?)",
+                " ({} {} no effect on {} at {} values: a limit further on in the models holds {} \
+                 (the vehicle cannot trim in this condition), or the models do not use {} in this configuration)",
                 names.join(", "),
-                if names.len() == 1 { "has" } else { "have" },
+                if one { "has" } else { "have" },
                 zeroed.join(", "),
-                if names.len() == 1 { "it" } else { "them" },
+                if one { "its" } else { "these" },
+                if one { "it" } else { "them" },
+                if one { "it" } else { "them" },
             )
         }
     };
@@ -258,7 +293,15 @@ pub fn trim(model: &mut Model, ic: &mut InitialConditions, spec: &TrimSpec) -> R
             }
             let step = solve(a, jtr.iter().map(|g| -g).collect());
             if let Some(step) = step {
-                let trial: Vec<f64> = x.iter().zip(&step).map(|(a, b)| a + b).collect();
+                let trial: Vec<f64> = x
+                    .iter()
+                    .zip(&step)
+                    .zip(&spec.vary)
+                    .map(|((a, b), &v)| {
+                        let (lo, hi) = bounds(v);
+                        (a + b).clamp(lo, hi)
+                    })
+                    .collect();
                 apply(model, ic, &trial);
                 let t6 = residuals(model, ic, spec);
                 let t = zeroed(&t6);

@@ -45,7 +45,8 @@ usage:
       NASA data folder, other paths relative to the scenario file.
   aloft trim (SCENARIO.json | --case ID) [--data DIR] [--json]
       Trim a scenario's vehicle as its trim section says and print the trimmed values,
-      the residuals and the iterations (exit 1 when the trim does not converge).
+      the residuals and the iterations (exit 1 when the trim does not converge; with
+      --json, standard output then has {\"error\": MESSAGE}).
   aloft bench [--json] [--runs N] [--only WORKLOAD]... [--native-only | --no-baselines] [--data DIR]
       Time aloft on the workloads of bench/workloads.json, natively and in wasm under Node
       (when the package is built), beside JSBSim and SciPy (in target/bench-venv, set up
@@ -328,9 +329,21 @@ fn trim(args: &[String]) -> Result<ExitCode, Failure> {
             "{label}: the scenario has no trim section"
         )));
     }
-    let sim = Simulation::new(scenario).map_err(|e| in_file(&label, e))?;
+    let json = flags.iter().any(|(f, _)| f == "--json");
+    let sim = match Simulation::new(scenario) {
+        Ok(sim) => sim,
+        Err(e) => {
+            let failure = in_file(&label, e);
+            if let (true, Failure::Run(message)) = (json, &failure) {
+                // A trim that does not converge (or a start that cannot be run) is still an
+                // answer for a script reading the JSON; the message goes to stderr as well.
+                emit(&format!("{}\n", serde_json::json!({ "error": message })))?;
+            }
+            return Err(failure);
+        }
+    };
     let report = sim.trim().expect("a scenario with a trim section is trimmed");
-    if flags.iter().any(|(f, _)| f == "--json") {
+    if json {
         let json = serde_json::json!({
             "iterations": report.iterations,
             "residual": report.residual,
