@@ -567,7 +567,74 @@ fn every_snapshot_of_a_run_restores_and_sealed_nonsense_does_not() {
                 &resealed(last, |b| put_f64(b, h_at, -0.1)),
                 "a positive next one",
             );
+            // Ahead of the public time with no last step (h_old, before the next step): the
+            // dense output it would interpolate back on is not one the run made.
+            let mid_t_int_at = mid.len() - 8 - integrator_len + 1;
+            let ahead = f64::from_le_bytes(mid[mid_t_int_at..mid_t_int_at + 8].try_into().unwrap());
+            let t = f64::from_le_bytes(mid[time_at..time_at + 8].try_into().unwrap());
+            assert!(
+                ahead > t,
+                "{label}: the integrator is ahead in the middle snapshot"
+            );
+            refuse(
+                &mut c,
+                &resealed(mid, |b| put_f64(b, mid_t_int_at + 8 + 4 + 13 * 8 + 4 + 8, 0.0)),
+                "is not the one that went there over that time",
+            );
         }
+    }
+}
+
+#[test]
+fn a_snapshot_whose_next_event_does_not_fit_its_time_is_refused() {
+    // NASA's F-16 (case 11) with an event at 0.5 s: a snapshot says which events were
+    // applied; one that says otherwise than its time would apply an event twice or never.
+    for label in ["rk4", "dopri5"] {
+        let mut v: Value = serde_json::from_str(aloft::cases::json("11").unwrap()).unwrap();
+        v.as_object_mut().unwrap().remove("verification");
+        v["events"] = json!([{ "at": "0.5 s", "set": { "pilotControl_throttle": 0.3 } }]);
+        if label == "dopri5" {
+            v["integrator"] = json!({ "method": "dopri5", "rtol": 1e-9, "atol": 1e-9 });
+        }
+        let new = || Simulation::new(Scenario::from_value(&v, &support::models()).unwrap()).unwrap();
+        let mut a = new();
+        a.run_until(0.2).unwrap();
+        let before = a.snapshot();
+        a.run_until(1.0).unwrap();
+        let after = a.snapshot();
+        let mut c = new();
+        let next_event_at = 12 + 8 * aloft::sim::SNAPSHOT_PARTS.len() + 24;
+        let with = |bytes: &[u8], k: u64| {
+            resealed(bytes, |b| {
+                b[next_event_at..next_event_at + 8].copy_from_slice(&k.to_le_bytes())
+            })
+        };
+        assert_eq!(
+            &after[next_event_at..next_event_at + 8],
+            &1u64.to_le_bytes(),
+            "{label}"
+        );
+        c.restore(&with(&after, 1)).unwrap();
+        c.restore(&with(&before, 0)).unwrap();
+        refused(
+            &mut c,
+            &with(&after, 0),
+            "its next event (index 0) is not the one a run is at by its time 1 s",
+            label,
+        );
+        refused(
+            &mut c,
+            &with(&before, 1),
+            "its next event (index 1) is not the one a run is at by its time 0.2 s",
+            label,
+        );
+        // On wasm32 the index used to be cut to 32 bits: 2^32 read as 0.
+        refused(
+            &mut c,
+            &with(&before, 1 << 32),
+            "its event index 4294967296 is past this scenario's 1 events",
+            label,
+        );
     }
 }
 

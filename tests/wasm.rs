@@ -183,3 +183,29 @@ fn wasm_atmosphere_is_bit_identical_to_native() {
         "the U.S. 1976 atmosphere in wasm differs from native (tests/determinism.rs)"
     );
 }
+
+#[wasm_bindgen_test]
+fn wasm_a_snapshot_event_index_past_32_bits_is_refused() {
+    // The event index is written as a u64; read into wasm32's 32-bit usize, 2^32 was 0, and a
+    // snapshot saying that no event was applied restored over one that had been.
+    let mut v: serde_json::Value = serde_json::from_str(aloft::cases::json("11").unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("verification");
+    v["events"] = serde_json::json!([{ "at": "0.5 s", "set": { "pilotControl_throttle": 0.3 } }]);
+    let models = NodeModels(data_dir());
+    let scenario = aloft::scenario::Scenario::from_value(&v, &models).unwrap();
+    let mut s = aloft::sim::Simulation::new(scenario).unwrap();
+    s.run_until(0.2).unwrap();
+    let mut body = s.snapshot();
+    body.truncate(body.len() - 8);
+    let at = 12 + 8 * aloft::sim::SNAPSHOT_PARTS.len() + 24;
+    assert_eq!(&body[at..at + 8], &0u64.to_le_bytes());
+    body[at..at + 8].copy_from_slice(&(1u64 << 32).to_le_bytes());
+    let mut h = aloft::sim::Fnv64::new();
+    h.write(&body);
+    body.extend_from_slice(&h.finish().to_le_bytes());
+    let e = s.restore(&body).unwrap_err().to_string();
+    assert!(
+        e.contains("its event index 4294967296 is past this scenario's 1 events"),
+        "{e}"
+    );
+}

@@ -167,7 +167,8 @@ struct Restored<'a> {
     t: f64,
     steps: u64,
     next_output: u64,
-    next_event: usize,
+    /// As written (a u64: a usize on wasm32 would drop its high bits).
+    next_event: u64,
     pending: bool,
     x: &'a [f64],
     inputs: &'a [f64],
@@ -211,11 +212,29 @@ impl Simulation {
         if !r.loads.iter().all(|v| v.is_finite()) {
             return refuse("its external loads or wind are not finite".into());
         }
-        let events = self.scenario.events.len();
-        if r.next_event > events {
+        let events = &self.scenario.events;
+        let Some(next_event) = usize::try_from(r.next_event).ok().filter(|&k| k <= events.len()) else {
             return refuse(format!(
-                "its event index {} is past this scenario's {events} events",
-                r.next_event
+                "its event index {} is past this scenario's {} events",
+                r.next_event,
+                events.len()
+            ));
+        };
+        // The events applied are those due by its time, the others are not past: RK4 applies
+        // an event at the step its time rounds to, Dormand–Prince at its time.
+        let applied = next_event.checked_sub(1).map(|k| events[k].at);
+        let waiting = events.get(next_event).map(|e| e.at);
+        let consistent = match &self.stepper {
+            Stepper::Rk4 { h, .. } => {
+                let step = |at: f64| (at / h).round() as u64;
+                applied.is_none_or(|at| step(at) <= r.steps) && waiting.is_none_or(|at| step(at) >= r.steps)
+            }
+            Stepper::Dopri { .. } => applied.is_none_or(|at| at <= r.t) && waiting.is_none_or(|at| at >= r.t),
+        };
+        if !consistent {
+            return refuse(format!(
+                "its next event (index {next_event}) is not the one a run is at by its time {} s",
+                r.t
             ));
         }
         if let Some(stop) = r.stopped {
@@ -441,7 +460,7 @@ impl Simulation {
         let t = r.f64("the time")?;
         let steps = r.u64("the step count")?;
         let next_output = r.u64("the next output")?;
-        let next_event = r.u64("the next event")? as usize;
+        let next_event = r.u64("the next event")?;
         let pending = r.u8("the pending sample")? != 0;
         let x = r.f64s("the state", self.x.len())?;
         let inputs = r.f64s("the inputs", self.model.vehicle.input_values().len())?;
@@ -499,6 +518,15 @@ impl Simulation {
                 trial
                     .set_internal_state(&internal)
                     .map_err(|e| Error::Simulation(format!("snapshot: {e}")))?;
+                // An integrator ahead of the public time interpolates back to it on the last
+                // step, which must be the one that reached it and cover that time.
+                let (t_old, h_old) = trial.last_step();
+                if ti != t && !(h_old > 0.0 && t_old <= t && t_old + h_old == ti) {
+                    return Err(Error::Simulation(format!(
+                        "snapshot: its integrator is at {ti} s, ahead of its time {t} s, but its last \
+                         step ({t_old} s + {h_old} s) is not the one that went there over that time"
+                    )));
+                }
                 **dp = trial;
                 *t_int = ti;
                 x_int.copy_from_slice(&xi);
@@ -523,7 +551,7 @@ impl Simulation {
         self.t = t;
         self.steps = steps;
         self.next_output = next_output;
-        self.next_event = next_event;
+        self.next_event = next_event as usize; // checked: at most the number of events
         self.pending_sample = pending;
         self.x.copy_from_slice(&x);
         self.probe_values.copy_from_slice(&probes);
