@@ -251,3 +251,39 @@ pub fn channel_index(name: &str) -> Option<usize> {
 pub fn channel(name: &str) -> Option<&'static ChannelDef> {
     CHANNELS.iter().find(|c| c.name == name)
 }
+
+/// Where a user finds the channels a simulation has, for error messages.
+pub const WHERE_LISTED: &str =
+    "availableChannels() in JS, available_channels() in Rust and the header of `aloft run`'s CSV list them";
+
+/// What to tell a user who named `name`, which is not a channel: the channels it could have
+/// meant among the base channels and `others` (a vehicle's), where there are some. A channel's
+/// name ends with its unit (`elevatorDeflection_deg`): the name written without its unit, or in
+/// other letter case, is meant. Empty, or `"; did you mean 'a'?"` / `"; did you mean 'a' or 'b'?"`.
+#[must_use]
+pub fn did_you_mean<'a>(name: &str, others: impl Iterator<Item = &'a str>) -> String {
+    let lower = name.to_lowercase();
+    let meant = |c: &str| {
+        c.eq_ignore_ascii_case(name)
+            || c.strip_prefix(name)
+                .is_some_and(|unit| unit.starts_with('_') && !unit[1..].contains('_'))
+            || c.to_lowercase()
+                .strip_prefix(&lower)
+                .is_some_and(|unit| unit.starts_with('_') && !unit[1..].contains('_'))
+    };
+    let mut found: Vec<&str> = CHANNELS
+        .iter()
+        .map(|c| c.name)
+        .chain(others)
+        .filter(|c| meant(c))
+        .collect();
+    found.dedup();
+    match found.as_slice() {
+        [] => String::new(),
+        [one] => format!("; did you mean '{one}'?"),
+        [rest @ .., last] => {
+            let rest: Vec<String> = rest.iter().take(4).map(|c| format!("'{c}'")).collect();
+            format!("; did you mean {} or '{last}'?", rest.join(", "))
+        }
+    }
+}

@@ -684,9 +684,67 @@ fn recording_can_be_chosen_or_switched_off() {
     v["record"] = json!({"channels": ["nope"]});
     let e = Scenario::from_value(&v, &NoFiles).unwrap_err().to_string();
     assert!(
-        e.starts_with("scenario: record.channels[0]: 'nope' is not a recorded channel"),
+        e.starts_with("scenario: record.channels[0]: 'nope' is not a channel of this vehicle"),
         "{e}"
     );
+}
+
+#[test]
+fn every_channel_is_listed_whatever_is_recorded_and_a_near_miss_is_named() {
+    // NASA's F-16 with recording off: its channels are still there to observe and record.
+    let mut v: Value = serde_json::from_str(aloft::cases::json("11").unwrap()).unwrap();
+    v.as_object_mut().unwrap().remove("verification");
+    v["record"] = "off".into();
+    let mut s = Simulation::new(Scenario::from_value(&v, &support::models()).unwrap()).unwrap();
+    assert!(s.recorder().names().is_empty());
+    let all = s.available_channels();
+    v["record"] = "all".into();
+    let recording = Simulation::new(Scenario::from_value(&v, &support::models()).unwrap()).unwrap();
+    assert_eq!(
+        all,
+        recording.recorder().names(),
+        "the channels a recording of all has"
+    );
+    assert!(all.iter().any(|c| c == "elevatorDeflection_deg"), "{all:?}");
+    // A name without its unit, or in other letter case, is named as what was meant.
+    let e = s
+        .set_observation(&["elevatorDeflection".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("observation: 'elevatorDeflection' is not a channel of this simulation; did you mean 'elevatorDeflection_deg'? (availableChannels() in JS, available_channels() in Rust"),
+        "{e}"
+    );
+    let e = s
+        .set_recording(&RecordSpec::Channels(vec!["MACH".into()]))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("'MACH' is not a channel of this simulation; did you mean 'mach'?"),
+        "{e}"
+    );
+    v["stop"] = json!({ "when": [{ "channel": "eulerAngle_deg", "below": 0 }] });
+    let e = Scenario::from_value(&v, &support::models())
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("did you mean 'eulerAngle_deg_Yaw', 'eulerAngle_deg_Pitch' or 'eulerAngle_deg_Roll'?"),
+        "{e}"
+    );
+    let e = s
+        .set_observation(&["nothing_like_it".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(!e.contains("did you mean"), "{e}");
+    // Each channel once: the list's memory is bounded by the channels.
+    let e = s
+        .set_observation(&["mach".into(), "mach".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("observation: 'mach' is listed twice"), "{e}");
+    s.set_observation(&["mach".into(), "elevatorDeflection_deg".into()])
+        .unwrap();
+    assert_eq!(s.observation_len(), aloft::sim::OBSERVATION.len() + 2);
 }
 
 #[test]

@@ -222,7 +222,7 @@ fn bad_stop_conditions_name_the_field() {
     v["stop"] = json!({"when": [{"channel": "altitude_feet", "below": 0}]});
     let e = Scenario::from_value(&v, &NoFiles).unwrap_err().to_string();
     assert!(
-        e.starts_with("scenario: stop.when[0].channel: 'altitude_feet' is not a recorded channel"),
+        e.starts_with("scenario: stop.when[0].channel: 'altitude_feet' is not a channel of this vehicle (availableChannels() in JS"),
         "{e}"
     );
     v["stop"] = json!({"when": [{"channel": "mach", "below": 1, "above": 2}]});

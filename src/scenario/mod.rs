@@ -363,9 +363,14 @@ fn check_channel(vehicle: &Vehicle, name: &str, path: &str) -> Result<()> {
     if crate::channels::channel_index(name).is_some() || vehicle.signals().iter().any(|s| s.channel == name) {
         return Ok(());
     }
+    let others = vehicle.signals().iter().map(|s| s.channel.as_str());
     Err(Error::scenario(
         path,
-        format!("'{name}' is not a recorded channel (see the channel list in the README, or channelNames())"),
+        format!(
+            "'{name}' is not a channel of this vehicle{} ({})",
+            crate::channels::did_you_mean(name, others),
+            crate::channels::WHERE_LISTED
+        ),
     ))
 }
 

@@ -459,7 +459,9 @@ impl Simulation {
             let all = Recorder::new(&self.model.vehicle);
             if let Some(bad) = list.iter().find(|c| all.channel(c).is_none()) {
                 return Err(Error::Simulation(format!(
-                    "recording: '{bad}' is not a channel of this simulation (see its channel names)"
+                    "recording: '{bad}' is not a channel of this simulation{} ({})",
+                    self.did_you_mean(bad),
+                    crate::channels::WHERE_LISTED
                 )));
             }
         }
@@ -576,7 +578,8 @@ impl Simulation {
     }
 
     /// Go back to t = 0 with the (trimmed) initial state, the initial inputs, no external
-    /// loads and an empty history.
+    /// loads and an empty history: the start of the scenario, or of the last successful
+    /// [`Simulation::reset_to`].
     pub fn reset(&mut self) {
         self.x.copy_from_slice(&self.start.initial_x);
         for (i, &v) in self.start.initial_inputs.iter().enumerate() {

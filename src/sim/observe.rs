@@ -1,7 +1,7 @@
 //! The flat observation: what a controller (or a learning agent) reads after each step,
 //! written into a caller's buffer without allocating.
 
-use super::{Simulation, CHANNELS};
+use super::{Recorder, Simulation, CHANNELS};
 use crate::error::{Error, Result};
 
 /// The fixed part of the observation, in order: name (with its SI unit) and meaning. Channels
@@ -63,16 +63,42 @@ impl Simulation {
     /// # Errors
     /// A name that is not one of this simulation's channels; nothing changes then.
     pub fn set_observation(&mut self, channels: &[String]) -> Result<()> {
-        let mut observed = Vec::with_capacity(channels.len());
-        for name in channels {
-            observed.push(self.find_channel(name).ok_or_else(|| {
+        let mut observed = Vec::new();
+        for (i, name) in channels.iter().enumerate() {
+            let c = self.find_channel(name).ok_or_else(|| {
                 Error::Simulation(format!(
-                    "observation: '{name}' is not a channel of this simulation (see its channel names)"
+                    "observation: '{name}' is not a channel of this simulation{} ({})",
+                    self.did_you_mean(name),
+                    crate::channels::WHERE_LISTED
                 ))
-            })?);
+            })?;
+            // Each once, so the list is never longer than the channels (nor its memory).
+            if channels[..i].contains(name) {
+                return Err(Error::Simulation(format!(
+                    "observation: '{name}' is listed twice"
+                )));
+            }
+            observed.push(c);
         }
         self.observed = observed;
         Ok(())
+    }
+
+    /// Every channel this simulation can record and observe, `time` first, in the order a
+    /// recording of all of them has (what [`Simulation::set_recording`] and
+    /// [`Simulation::set_observation`] accept), whatever it records now.
+    #[must_use]
+    pub fn available_channels(&self) -> Vec<String> {
+        Recorder::new(&self.model.vehicle).names().to_vec()
+    }
+
+    /// The channels `name` may have been meant as, for an error message (see
+    /// [`crate::channels::did_you_mean`]).
+    pub(crate) fn did_you_mean(&self, name: &str) -> String {
+        crate::channels::did_you_mean(
+            name,
+            self.model.vehicle.signals().iter().map(|s| s.channel.as_str()),
+        )
     }
 
     /// Whether `name` is one of this simulation's channels (what a recording with every

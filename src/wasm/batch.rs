@@ -115,6 +115,13 @@ impl JsBatch {
         self.inner.sim(0).observation_names()
     }
 
+    /// Every channel one simulation of the batch has, `time` first: what `setObservation`
+    /// accepts.
+    #[wasm_bindgen(js_name = availableChannels, unchecked_return_type = "RecordedName[]")]
+    pub fn available_channels(&self) -> Vec<String> {
+        self.inner.sim(0).available_channels()
+    }
+
     /// Append these channels to every simulation's fixed observation, replacing the ones
     /// chosen before.
     #[wasm_bindgen(js_name = setObservation)]

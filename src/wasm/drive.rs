@@ -54,7 +54,11 @@ impl JsSimulation {
     }
 
     /// The names of the observation's values (`observe`'s layout): the fixed part in SI
-    /// units and radians, then the channels chosen with `setObservation`.
+    /// units and radians, then the channels chosen with `setObservation`. The fixed part:
+    /// time; geodetic latitude, longitude and height above the WGS-84 ellipsoid; the velocity
+    /// relative to the Earth in local NED; roll, pitch and yaw (3-2-1 from local NED); the
+    /// body rates p, q, r relative to the Earth (`state().body_rate_deg_s` is inertial); true
+    /// airspeed, angle of attack, sideslip, Mach number and dynamic pressure.
     #[wasm_bindgen(js_name = observationNames)]
     pub fn observation_names(&self) -> Vec<String> {
         self.inner.observation_names()
@@ -143,9 +147,10 @@ impl JsSimulation {
     }
 
     /// Start again at t = 0 from other initial conditions (the `initial` section of a
-    /// scenario); the trim, if any, is done again from them. When that fails (bad
-    /// conditions, a trim that does not converge, a stop condition that holds there) it
-    /// throws and the simulation is unchanged.
+    /// scenario); the trim, if any, is done again from them, and the inputs are the
+    /// scenario's, with no external loads or wind. They become the start `reset()` returns
+    /// to. When that fails (bad conditions, a trim that does not converge, a stop condition
+    /// that holds there) it throws and the simulation is unchanged.
     #[wasm_bindgen(js_name = resetTo)]
     pub fn reset_to(
         &mut self,

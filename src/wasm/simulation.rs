@@ -334,7 +334,9 @@ impl JsSimulation {
         }
     }
 
-    /// Back to t = 0 with the initial state and an empty history.
+    /// Back to t = 0 with the start's (trimmed) state and inputs, no external loads or wind,
+    /// and an empty history. The start is the scenario's `initial`, or the conditions of the
+    /// last `resetTo` that succeeded.
     pub fn reset(&mut self) {
         self.inner.reset();
     }
@@ -383,6 +385,13 @@ impl JsSimulation {
         self.inner.recorder().names().to_vec()
     }
 
+    /// Every channel this simulation has, `time` first, whatever it records now: what
+    /// `setRecording`, `setObservation` and a scenario's `record` and `stop.when` accept.
+    #[wasm_bindgen(js_name = availableChannels, unchecked_return_type = "RecordedName[]")]
+    pub fn available_channels(&self) -> Vec<String> {
+        self.inner.available_channels()
+    }
+
     /// The unit of each channel of `channelNames()`, in the same order (as NASA's CSV
     /// headers write it).
     #[wasm_bindgen(js_name = channelUnits)]
@@ -406,7 +415,10 @@ impl JsSimulation {
                         "channel '{name}' is not recorded (the recording is off or leaves it out: see channelNames(), setRecording())"
                     )
                 } else {
-                    format!("unknown channel '{name}' (see channelNames())")
+                    format!(
+                        "unknown channel '{name}'{} (see availableChannels())",
+                        self.inner.did_you_mean(&name)
+                    )
                 })
             })
     }

@@ -87,7 +87,7 @@ test("channel() returns a Float64Array copy; toCsv() writes NASA's header", () =
   const csv = sim.toCsv().split("\n");
   assert.equal(csv[0], names.join(","));
   assert.equal(csv.length, 13, "header, 11 rows, trailing newline");
-  assert.throws(() => sim.channel("altitude"), { name: "Error", message: "unknown channel 'altitude' (see channelNames())" });
+  assert.throws(() => sim.channel("altitude"), { name: "Error", message: "unknown channel 'altitude' (see availableChannels())" });
   sim.free();
 });
 

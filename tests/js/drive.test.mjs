@@ -203,7 +203,7 @@ test("recording can be chosen or switched off from JS", () => {
   assert.throws(() => sim.setRecording({ channels: ["nope"] }), /'nope' is not a channel/);
   // A channel the recording leaves out is not an unknown one.
   assert.throws(() => sim.channel("altitudeMsl_ft"), { message: "channel 'altitudeMsl_ft' is not recorded (the recording is off or leaves it out: see channelNames(), setRecording())" });
-  assert.throws(() => sim.channel("nope"), { message: "unknown channel 'nope' (see channelNames())" });
+  assert.throws(() => sim.channel("nope"), { message: "unknown channel 'nope' (see availableChannels())" });
   sim.free();
 });
 
@@ -255,4 +255,24 @@ test("a batch steps its simulations as if each were alone", () => {
   assert.throws(() => batch.time(8), /index from 0 to 7/);
   assert.throws(() => new Batch({}, undefined, 0), /whole number from 1/);
   batch.free();
+});
+
+test("every channel is listed with recording off, and a name without its unit is named as meant", () => {
+  const models = caseModels(dataDir(), "11");
+  const scenario = { ...caseScenario("11"), record: "off" };
+  delete scenario.verification;
+  const sim = new Simulation(scenario, models);
+  assert.deepEqual(sim.channelNames(), []);
+  const all = sim.availableChannels();
+  assert.equal(all[0], "time");
+  assert.ok(all.includes("elevatorDeflection_deg"), String(all));
+  assert.throws(
+    () => sim.setObservation(["elevatorDeflection"]),
+    /'elevatorDeflection' is not a channel of this simulation; did you mean 'elevatorDeflection_deg'\? \(availableChannels\(\) in JS/,
+  );
+  assert.throws(() => sim.channel("elevatorDeflection"), /unknown channel 'elevatorDeflection'; did you mean 'elevatorDeflection_deg'\?/);
+  sim.setObservation(["elevatorDeflection_deg"]);
+  const batch = new Batch(scenario, models, 2);
+  assert.deepEqual(batch.availableChannels(), all);
+  for (const o of [sim, batch]) o.free();
 });
