@@ -916,3 +916,50 @@ fn recording_some_channels_records_them_exactly_as_recording_all() {
         }
     }
 }
+
+#[test]
+fn a_run_the_full_recorder_stopped_goes_on_with_a_new_recording() {
+    // A ball in a low orbit (no air, ground contact off), recording one channel at every
+    // step, stepped past its duration until the recorder is full.
+    let mut v = cannonball();
+    v["vehicle"].as_object_mut().unwrap().remove("aero");
+    v["initial"] = json!({ "latitude": "0 deg", "longitude": "0 deg", "altitude": "300 km",
+                           "velocity_ned": ["0 m/s", "7300 m/s", "0 m/s"] });
+    v["stop"] = json!({ "ground": false });
+    v["integrator"] = json!({ "method": "rk4", "step": "0.5 s" });
+    v["output_step"] = "0.5 s".into();
+    v["record"] = json!({ "channels": ["altitudeMsl_ft"] });
+    let mut s = sim(&v);
+    let max = aloft::sim::MAX_SAMPLES;
+    let e = s.step_n(max as u64).unwrap_err().to_string();
+    assert!(
+        e.contains("the recorder is full (1000000 samples per channel)"),
+        "{e}"
+    );
+    assert_eq!(
+        s.stop().map(|s| s.reason),
+        Some(aloft::sim::StopReason::RecorderFull)
+    );
+    assert_eq!(s.recorder().len(), max);
+    let t = s.time();
+    assert!(s.step().is_err(), "stopped");
+    // A new recording lifts that stop (and no other): the run goes on from where it was.
+    s.set_recording(&RecordSpec::Channels(vec!["altitudeMsl_ft".into()]))
+        .unwrap();
+    assert!(s.stop().is_none());
+    s.step().unwrap();
+    assert_eq!(s.recorder().time(), [t, t + 0.5]);
+    let mut ground = sim(&dropped_cannonball());
+    ground.run().unwrap();
+    assert!(ground.stop().is_some());
+    ground.set_recording(&RecordSpec::All).unwrap();
+    assert!(ground.stop().is_some(), "a ground contact stays a stop");
+}
+
+/// The cannonball dropped from 10 ft: it stops on the ground.
+fn dropped_cannonball() -> Value {
+    let mut v = cannonball();
+    v["initial"] = json!({ "latitude": "0 deg", "longitude": "0 deg", "altitude": "10 ft" });
+    v["stop"] = json!({ "ground": true });
+    v
+}

@@ -450,7 +450,8 @@ impl Simulation {
     }
 
     /// Record `spec` from now on: the history so far is dropped, and the current state is
-    /// the first sample of the new one.
+    /// the first sample of the new one. A run the full recorder stopped
+    /// ([`StopReason::RecorderFull`]) goes on: what stopped it is gone.
     ///
     /// # Errors
     /// A channel that is not recorded by this vehicle; out of memory for the first sample.
@@ -467,6 +468,13 @@ impl Simulation {
         }
         self.recorder = Recorder::with(&self.model.vehicle, spec);
         self.scenario.record = spec.clone();
+        if self
+            .stopped
+            .as_ref()
+            .is_some_and(|s| s.reason == StopReason::RecorderFull)
+        {
+            self.stopped = None;
+        }
         // The current state is recorded now, as the new history's first sample: the next
         // output is the first after it (at an output time, not that time again: Dormand–
         // Prince recorded it twice).
@@ -812,7 +820,8 @@ impl Simulation {
     fn record(&mut self, o: &Outputs) -> Result<()> {
         if self.recorder.len() >= MAX_SAMPLES {
             let message = format!(
-                "the recorder is full ({MAX_SAMPLES} samples per channel); raise output_step, or record less"
+                "the recorder is full ({MAX_SAMPLES} samples per channel); raise output_step, or record less \
+                 (setRecording / set_recording goes on with a new history)"
             );
             return Err(self.stop_now(StopReason::RecorderFull, message));
         }
