@@ -122,6 +122,27 @@ fn unphysical_values_are_rejected() {
     assert!(e.contains("is not a whole multiple of the RK4 step"), "{e}");
     let e = error_of(|v| v["duration"] = "0 s".into());
     assert_eq!(e, "scenario: duration: must be positive, got 0");
+    // A duration between two output times would end the run with its end unrecorded (with
+    // either integrator; RK4's step is 0.01 s here, the output step 0.1 s).
+    for integrator in [
+        json!({"method": "rk4", "step": "0.01 s"}),
+        json!({"method": "dopri5"}),
+    ] {
+        let e = error_of(|v| {
+            v["integrator"] = integrator.clone();
+            v["duration"] = "1.05 s".into();
+        });
+        assert_eq!(
+            e,
+            "scenario: duration: 1.05 s is not a whole number of output steps of 0.1 s (the run would end between \
+             two samples, its end unrecorded)"
+        );
+    }
+    let e = error_of(|v| v["duration"] = "0.05 s".into());
+    assert!(
+        e.contains("0.05 s is not a whole number of output steps of 0.1 s"),
+        "{e}"
+    );
     let e = error_of(|v| v["planet"] = "mars".into());
     assert!(e.starts_with("scenario: planet: unknown planet 'mars'"), "{e}");
     let e = error_of(|v| v["integrator"]["method"] = "euler".into());

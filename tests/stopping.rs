@@ -111,7 +111,7 @@ fn a_crossing_after_the_end_of_a_call_is_not_reported_by_it() {
     assert_eq!(stop.reason, StopReason::Ground);
     assert!((stop.time - t_ref).abs() < 1e-6, "{} vs {t_ref}", stop.time);
     // The same with the caller's target as the end.
-    v["duration"] = "30 s".into();
+    v["duration"] = "35 s".into();
     let mut s = sim(&v);
     s.run_until(1.4).unwrap();
     assert!(

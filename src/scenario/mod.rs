@@ -313,6 +313,19 @@ impl Scenario {
                 }
             }
         }
+        // Samples are recorded at the multiples of output_step: a run that ended between two
+        // would end with its last state unrecorded.
+        if (samples - samples.round()).abs() > rk4_grid_tolerance(samples) || samples.round() < 1.0 {
+            return Err(top.err(
+                "duration",
+                format!(
+                    "{} s is not a whole number of output steps of {} s (the run would end between two samples, \
+                     its end unrecorded)",
+                    show(duration),
+                    show(output_step)
+                ),
+            ));
+        }
         let trim = top
             .opt_obj("trim")?
             .map(|t| parse_trim(t, &vehicle))
