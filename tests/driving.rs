@@ -656,10 +656,18 @@ fn recording_can_be_chosen_or_switched_off() {
     let mut off = sim(&v);
     off.run().unwrap();
     assert!(off.recorder().is_empty() && off.recorder().names().is_empty());
+    assert_eq!(off.recorder().to_csv(), "", "no header for nothing recorded");
     assert_eq!(
         off.state_vector(),
         full.state_vector(),
         "recording changes nothing of the run"
+    );
+    // run() past the duration says so in its own words.
+    off.step().unwrap();
+    let e = off.run().unwrap_err().to_string();
+    assert_eq!(
+        e,
+        "simulation: run: the run is at 30.01 s, past its duration 30 s (step() goes on, reset() starts over)"
     );
     // From the API, from now on.
     off.reset();

@@ -293,7 +293,9 @@ fn duplicate_keys_are_an_error_and_a_byte_order_mark_is_not() {
         e.contains("the key 'duration' appears twice in one object"),
         "{e}"
     );
-    assert!(e.contains("line "), "{e}");
+    // Its position is given once, first.
+    assert!(e.starts_with("scenario: (json): line "), "{e}");
+    assert!(e.ends_with("appears twice in one object"), "{e}");
     let nested = text.replacen(
         "\"name\": \"cannonball",
         "\"name\": \"a\", \"name\": \"cannonball",
@@ -386,7 +388,8 @@ fn a_failing_adaptive_step_stops_the_run_where_it_was() {
     let before = sim.clone();
     let e = sim.run_until(1.0).unwrap_err();
     assert!(
-        e.to_string().starts_with("simulation: Dormand–Prince at t = "),
+        e.to_string()
+            .starts_with("simulation: Dormand–Prince: the state became non-finite in the next step; "),
         "{e}"
     );
     // It fails on its first step: the run is kept to t = 0, where it was.
@@ -661,8 +664,12 @@ fn a_step_size_underflow_is_an_error_naming_the_time() {
         let e = sim.run_until(1.0).unwrap_err().to_string();
         (e, sim.stop().map(|s| s.reason))
     });
-    assert!(e.starts_with("simulation: Dormand–Prince at t = 0"), "{e}");
-    assert!(e.contains("step size"), "{e}");
+    // The time once: where the run is kept.
+    assert!(e.starts_with("simulation: Dormand–Prince: the step size "), "{e}");
+    assert!(
+        e.ends_with("underflowed; the run is kept to there (at t = 0 s)"),
+        "{e}"
+    );
     assert_eq!(
         reason,
         Some(aloft::sim::StopReason::Integrator),
@@ -681,7 +688,7 @@ fn an_adaptive_run_that_needs_more_than_max_steps_stops_saying_so() {
     let mut sim = Simulation::new(parse(&v).unwrap()).unwrap();
     let e = sim.run().unwrap_err().to_string();
     assert!(
-        e.starts_with("simulation: Dormand–Prince at t = ")
+        e.starts_with("simulation: Dormand–Prince: it has taken ")
             && e.contains(
                 "steps since t = 0 s without reaching t = 0.1 s (the scenario's integrator.max_steps is 500)"
             ),

@@ -29,7 +29,14 @@ pub fn parse_json(text: &str) -> Result<Value> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let mut de = serde_json::Deserializer::from_str(text);
     let json_error = |e: serde_json::Error| {
-        Error::scenario("(json)", format!("line {} column {}: {e}", e.line(), e.column()))
+        // serde_json ends its message with the position, which is given first here.
+        let message = e.to_string();
+        let at = format!(" at line {} column {}", e.line(), e.column());
+        let message = message.strip_suffix(&at).unwrap_or(&message);
+        Error::scenario(
+            "(json)",
+            format!("line {} column {}: {message}", e.line(), e.column()),
+        )
     };
     let v = Strict.deserialize(&mut de).map_err(json_error)?;
     de.end().map_err(json_error)?;

@@ -731,6 +731,11 @@ impl Simulation {
     /// [`MAX_STEPS`](crate::scenario::MAX_STEPS) steps away, with nothing changed; otherwise
     /// as [`Simulation::step`].
     pub fn run_until(&mut self, t_end: f64) -> Result<()> {
+        self.advance_to(t_end, false)
+    }
+
+    /// [`Simulation::run_until`], for `run` when `to_duration` (its messages say so).
+    fn advance_to(&mut self, t_end: f64, to_duration: bool) -> Result<()> {
         use crate::scenario::MAX_STEPS;
         if !t_end.is_finite() {
             return Err(Error::Simulation(format!(
@@ -750,10 +755,17 @@ impl Simulation {
             Stepper::Dopri { .. } => t_end < self.t,
         };
         if behind {
-            return Err(Error::Simulation(format!(
-                "run until: {t_end} s is before the current time {} s (use reset() to start over)",
-                self.t
-            )));
+            return Err(Error::Simulation(if to_duration {
+                format!(
+                    "run: the run is at {} s, past its duration {t_end} s (step() goes on, reset() starts over)",
+                    self.t
+                )
+            } else {
+                format!(
+                    "run until: {t_end} s is before the current time {} s (use reset() to start over)",
+                    self.t
+                )
+            }));
         }
         self.refuse_when_stopped()?;
         self.record_pending()?;
@@ -781,7 +793,7 @@ impl Simulation {
     /// # Errors
     /// As [`Simulation::step`].
     pub fn run(&mut self) -> Result<()> {
-        self.run_until(self.scenario.duration)
+        self.advance_to(self.scenario.duration, true)
     }
 
     fn record_current(&mut self) -> Result<()> {
@@ -1344,7 +1356,7 @@ impl Simulation {
                 Some((
                     StopReason::Integrator,
                     format!(
-                        "at t = {t_from} s it has taken {taken} steps since t = {since} s without \
+                        "it has taken {taken} steps since t = {since} s without \
                          reaching t = {next} s (the scenario's integrator.max_steps is {}): the \
                          motion is too fast or stiff here for this tolerance, or the tolerance \
                          asks for more accuracy than doubles give",
@@ -1354,13 +1366,14 @@ impl Simulation {
             } else {
                 match dp.step(&mut self.model, t_int, x_int) {
                     Ok(_) => None,
-                    Err(StepError::StepTooSmall { t, h }) => Some((
+                    // (The attempt's time is the integrator's, where the run is kept.)
+                    Err(StepError::StepTooSmall { h, .. }) => Some((
                         StopReason::Integrator,
-                        format!("at t = {t} s the step size {h:e} s underflowed"),
+                        format!("the step size {h:e} s underflowed"),
                     )),
-                    Err(StepError::NonFinite { t }) => Some((
+                    Err(StepError::NonFinite { .. }) => Some((
                         StopReason::NonFinite,
-                        format!("at t = {t} s the state became non-finite"),
+                        "the state became non-finite in the next step".to_string(),
                     )),
                 }
             };
@@ -1369,7 +1382,7 @@ impl Simulation {
                 let (t, x) = (*t_int, x_int.clone());
                 self.x.copy_from_slice(&x);
                 self.t = t;
-                let message = format!("Dormand–Prince {what}; the run is kept to t = {t} s");
+                let message = format!("Dormand–Prince: {what}; the run is kept to there");
                 return Err(match reason {
                     StopReason::NonFinite => self.non_finite(message),
                     _ => self.stop_now(reason, message),

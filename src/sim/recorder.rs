@@ -198,6 +198,10 @@ impl Recorder {
     /// that reads back to the same `f64`.
     #[must_use]
     pub fn to_csv(&self) -> String {
+        if self.names.is_empty() {
+            // Nothing recorded (recording off): no header either.
+            return String::new();
+        }
         let mut s = String::with_capacity(self.len() * self.names.len() * 20 + 1024);
         s.push_str(&self.names.join(","));
         s.push('\n');

@@ -1183,18 +1183,22 @@ impl Vehicle {
     /// # Errors
     /// An unknown name (the message lists the inputs) or a value that is not finite.
     pub fn set_input(&mut self, name: &str, value: f64) -> std::result::Result<(), String> {
-        let index = self.input_index(name).ok_or_else(|| {
-            let names: Vec<&str> = self.inputs.iter().map(|d| d.name.as_str()).collect();
-            format!(
-                "the vehicle has no input '{name}' (its inputs: {})",
-                if names.is_empty() {
-                    "none".into()
-                } else {
-                    names.join(", ")
-                }
-            )
-        })?;
+        let index = self.input_index(name).ok_or_else(|| self.no_input(name))?;
         self.set_input_value(index, value)
+    }
+
+    /// The message for an input `name` this vehicle does not have, listing the ones it has.
+    #[must_use]
+    pub fn no_input(&self, name: &str) -> String {
+        let names: Vec<&str> = self.inputs.iter().map(|d| d.name.as_str()).collect();
+        format!(
+            "the vehicle has no input '{name}' (its inputs: {})",
+            if names.is_empty() {
+                "none".into()
+            } else {
+                names.join(", ")
+            }
+        )
     }
 
     /// The signals the vehicle can record (inputs and model outputs), with channel names.

@@ -299,8 +299,8 @@ impl JsSimulation {
         let name = string_arg(&name, "getInput: name")?;
         self.inner.input(&name).ok_or_else(|| {
             JsError::new(&format!(
-                "getInput: unknown input '{name}' (inputNames(): {})",
-                self.input_names().join(", ")
+                "getInput: {}",
+                self.inner.model().vehicle.no_input(&name)
             ))
         })
     }

@@ -389,7 +389,7 @@ test("the F-16: trim at construction, inputs by name, events, and the recorded c
   assert.throws(() => sim.setInput("pilotControl_throttle", NaN), /not finite/);
   assert.throws(() => sim.setInput("pilotControl_throttle", -Infinity), /-Infinity is not finite/);
   assert.throws(() => sim.setInput("pilotControl_throttle", "1"), /must be a number/);
-  assert.throws(() => sim.getInput("nope"), /unknown input 'nope'/);
+  assert.throws(() => sim.getInput("nope"), /^Error: getInput: the vehicle has no input 'nope' \(its inputs: .*pilotControl_throttle/);
   assert.equal(sim.getInput("pilotControl_throttle"), 0.5);
   assert.equal(sim.time, t);
   // reset() goes back to the trimmed state and the initial inputs.
