@@ -971,3 +971,20 @@ fn dropped_cannonball() -> Value {
     v["stop"] = json!({ "ground": true });
     v
 }
+
+#[test]
+fn a_batch_steps_n_times_as_step_does() {
+    let scenario = Scenario::from_value(&cannonball(), &NoFiles).unwrap();
+    let mut a = aloft::sim::Batch::new(scenario.clone(), 2).unwrap();
+    let mut b = aloft::sim::Batch::new(scenario, 2).unwrap();
+    assert_eq!(a.step_n(37), 2);
+    for _ in 0..37 {
+        b.step();
+    }
+    for i in 0..2 {
+        assert_eq!(a.sim(i).state_vector(), b.sim(i).state_vector());
+        assert_eq!(a.sim(i).time(), 0.37);
+    }
+    assert_eq!(a.step_n(0), 2);
+    assert_eq!(a.sim(0).time(), 0.37);
+}

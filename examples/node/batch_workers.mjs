@@ -63,7 +63,7 @@ export function fly({ first, count, total, seconds, data }) {
       controls[i * nc + throttle] = clamp(0.1 * (trimSpeed - observations[o + v]), -0.1, 0.8);
     }
     batch.setControls(controls);
-    for (let s = 0; s < stepsPerControl; s++) batch.step();
+    batch.step(stepsPerControl);
     batch.observe(observations);
   }
   const elapsed = (performance.now() - start) / 1000;

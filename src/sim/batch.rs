@@ -248,6 +248,19 @@ impl Batch {
         running
     }
 
+    /// [`Batch::step`] `n` times (an action held over several steps), or until none runs.
+    /// Returns how many simulations are still running.
+    pub fn step_n(&mut self, n: u64) -> usize {
+        let mut running = self.sims.iter().filter(|s| s.stop().is_none()).count();
+        for _ in 0..n {
+            if running == 0 {
+                break;
+            }
+            running = self.step();
+        }
+        running
+    }
+
     /// Write every simulation's observation into `obs` (see the layout).
     ///
     /// # Errors

@@ -4,11 +4,11 @@
 use js_sys::{Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
-use super::convert::{float64_array, number_arg, string_list, to_js, uint8_array};
+use super::convert::{float64_array, number_arg, string_list, to_js, to_json, uint8_array, vec3_arg};
 use super::drive::stop_view;
 use super::js_error;
 use super::simulation::{case_from_js, scenario_from_js};
-use crate::sim::Batch;
+use crate::sim::{Batch, Disturbance};
 
 /// `n` simulations of one scenario. Controls per simulation: the vehicle's inputs, then an
 /// external force and moment in body axes (`controlNames()`); observation per simulation:
@@ -166,10 +166,44 @@ impl JsBatch {
         self.inner.set_controls(&self.controls).map_err(js_error)
     }
 
-    /// Advance every running simulation by one step; returns how many still run (a
-    /// simulation stops on its stop conditions or a failure, not at the duration).
-    pub fn step(&mut self) -> usize {
-        self.inner.step()
+    /// Advance every running simulation by `n` steps (default 1: an action held over
+    /// several steps), each member as its own `step()` would; returns how many still run (a
+    /// simulation stops on its stop conditions or a failure, not at the duration). A bad `n`
+    /// changes nothing.
+    pub fn step(&mut self, n: Option<super::types::NumberArg>) -> Result<usize, JsError> {
+        let n = super::simulation::step_count(n)?;
+        Ok(self.inner.step_n(n))
+    }
+
+    /// Start simulation `i` again at t = 0 from other initial conditions (the `initial`
+    /// section of a scenario), as `Simulation.resetTo` does: a randomised start per member.
+    /// They become the start `reset(i)` returns to. On failure it throws and nothing changes.
+    #[wasm_bindgen(js_name = resetTo)]
+    pub fn reset_to(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] i: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "InitialSpec")] initial: JsValue,
+    ) -> Result<(), JsError> {
+        let i = self.index(i, "resetTo: i")?;
+        let value = to_json(&initial, "initial").map_err(js_error)?;
+        let ic = crate::scenario::initial_conditions(&value).map_err(js_error)?;
+        self.inner.sim_mut(i).reset_to(ic).map_err(js_error)
+    }
+
+    /// Blow this wind (NED, m/s, `[north, east, down]`) on simulation `i` from its next step
+    /// in place of the scenario's, or the scenario's again with `null`; its external force
+    /// and moment stay what the controls set. `reset(i)` and `resetTo` clear it.
+    #[wasm_bindgen(js_name = setWind)]
+    pub fn set_wind(
+        &mut self,
+        #[wasm_bindgen(unchecked_param_type = "number")] i: JsValue,
+        #[wasm_bindgen(unchecked_param_type = "[number, number, number] | null")] wind: JsValue,
+    ) -> Result<(), JsError> {
+        let i = self.index(i, "setWind: i")?;
+        let wind = vec3_arg(&wind, "setWind: wind")?;
+        let sim = self.inner.sim_mut(i);
+        let d = sim.disturbance();
+        sim.set_disturbance(Disturbance { wind, ..d }).map_err(js_error)
     }
 
     /// Write every simulation's observation into a Float64Array of exactly

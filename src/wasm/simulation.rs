@@ -229,22 +229,8 @@ impl JsSimulation {
     /// recorder) throws, keeping everything up to its last good step; stepping a stopped
     /// run throws until `reset()`.
     pub fn step(&mut self, n: Option<super::types::NumberArg>) -> Result<(), JsError> {
-        let n = match n {
-            None => 1.0,
-            Some(n) => number_arg(&n, "step: n")?,
-        };
-        if !(n.is_finite() && n >= 0.0 && n.fract() == 0.0) {
-            return Err(JsError::new(&format!(
-                "step: n must be a whole number of steps, got {n}"
-            )));
-        }
-        if n > crate::scenario::MAX_STEPS {
-            return Err(JsError::new(&format!(
-                "step: n = {n:e} is more than the {:e} steps a call may take",
-                crate::scenario::MAX_STEPS
-            )));
-        }
-        self.inner.step_n(n as u64).map_err(js_error)
+        let n = step_count(n)?;
+        self.inner.step_n(n).map_err(js_error)
     }
 
     /// Advance to time `t` (s), or until the run stops; errors as `step`, and a `t` before
@@ -434,4 +420,25 @@ impl JsSimulation {
     pub fn digest(&self) -> String {
         format!("{:016x}", self.inner.recorder().digest())
     }
+}
+
+/// The `n` of a `step(n)`: a whole number of steps from 0 to
+/// [`MAX_STEPS`](crate::scenario::MAX_STEPS), 1 when omitted.
+pub(super) fn step_count(n: Option<super::types::NumberArg>) -> Result<u64, JsError> {
+    let n = match n {
+        None => 1.0,
+        Some(n) => number_arg(&n, "step: n")?,
+    };
+    if !(n.is_finite() && n >= 0.0 && n.fract() == 0.0) {
+        return Err(JsError::new(&format!(
+            "step: n must be a whole number of steps, got {n}"
+        )));
+    }
+    if n > crate::scenario::MAX_STEPS {
+        return Err(JsError::new(&format!(
+            "step: n = {n:e} is more than the {:e} steps a call may take",
+            crate::scenario::MAX_STEPS
+        )));
+    }
+    Ok(n as u64)
 }

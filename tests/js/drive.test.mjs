@@ -276,3 +276,52 @@ test("every channel is listed with recording off, and a name without its unit is
   assert.deepEqual(batch.availableChannels(), all);
   for (const o of [sim, batch]) o.free();
 });
+
+test("a batch holds an action over n steps, and starts and blows on each member its own way", () => {
+  const s = { ...caseScenario("09"), vehicle: cannonball(), record: "off" };
+  delete s.verification;
+  const lone = new Simulation(s);
+  const batch = new Batch(s, {}, 3);
+  const n = lone.observationNames().length;
+  const obs = new Float64Array(3 * n);
+  const one = new Float64Array(n);
+  // step(n) is n step()s, bit for bit; a bad n changes nothing.
+  assert.equal(batch.step(25), 3);
+  lone.step(25);
+  batch.observe(obs);
+  lone.observe(one);
+  assert.deepEqual(obs.subarray(0, n), one);
+  assert.throws(() => batch.step(1.5), /step: n must be a whole number of steps, got 1.5/);
+  assert.equal(batch.time(0), 0.25);
+  // Member 1 from another start, member 2 in a wind; member 0 as the lone simulation.
+  const initial = { ...s.initial, altitude: "2000 m" };
+  batch.resetTo(1, initial);
+  assert.equal(batch.time(1), 0);
+  assert.throws(() => batch.resetTo(1, { ...initial, altitude: "nowhere" }), /altitude/);
+  assert.equal(batch.time(1), 0, "a failed resetTo changes nothing");
+  batch.setWind(2, [0, 20, 0]);
+  assert.throws(() => batch.setWind(2, [0, NaN, 0]), /setWind: wind\[1\]: number is not finite/);
+  assert.throws(() => batch.setWind(3, null), /setWind: i must be a simulation index from 0 to 2, got 3/);
+  batch.step(10);
+  lone.step(10);
+  batch.observe(obs);
+  lone.observe(one);
+  const at = (k, name) => obs[k * n + lone.observationNames().indexOf(name)];
+  assert.deepEqual(obs.subarray(0, n), one, "member 0 is untouched by the others");
+  assert.ok(Math.abs(at(1, "altitude_m") - at(0, "altitude_m")) > 1000, "member 1 flies from its own start");
+  const mine = new Simulation(s);
+  mine.resetTo(initial);
+  mine.step(10);
+  mine.observe(one);
+  assert.deepEqual(obs.subarray(n, 2 * n), one, "member 1 flies as a lone simulation resetTo the same start");
+  assert.ok(at(2, "beta_rad") !== at(0, "beta_rad"), "the wind blows on member 2");
+  batch.setWind(2, null);
+  batch.reset(2);
+  batch.step(35);
+  lone.reset();
+  lone.step(35);
+  batch.observe(obs);
+  lone.observe(one);
+  assert.deepEqual(obs.subarray(2 * n, 3 * n), one, "reset(i) clears the wind");
+  for (const o of [lone, batch, mine]) o.free();
+});
