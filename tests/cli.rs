@@ -477,6 +477,34 @@ fn the_readme_example_trims_and_flies_nasas_f16() {
 }
 
 #[test]
+fn the_default_data_folder_is_found_from_another_working_directory() {
+    // Without --data or ALOFT_NESC_DATA, from a directory with no ../shared/nesc: the
+    // project's own ../shared/nesc (where the binary was built), else an error naming the
+    // default.
+    let dir = std::env::temp_dir().join(format!("aloft-cli-cwd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let o = Command::new(env!("CARGO_BIN_EXE_aloft"))
+        .args(["verify", "--case", "01"])
+        .env_remove("ALOFT_NESC_DATA")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    let built = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/nesc/Atmospheric_checkcases");
+    if built.is_dir() {
+        assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+        assert!(stdout(&o).contains("VERIFIED: 1 cases"), "{}", stdout(&o));
+    } else {
+        assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+        assert!(
+            stderr(&o).contains("no NASA check-case data at ../shared/nesc"),
+            "{}",
+            stderr(&o)
+        );
+    }
+}
+
+#[test]
 fn a_trim_that_fails_exits_1_and_still_answers_in_json() {
     // The README's F-16 at 10 ft/s cannot fly level.
     let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/f16_throttle_step.json");

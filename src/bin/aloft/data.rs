@@ -7,12 +7,24 @@ use std::path::{Path, PathBuf};
 /// relative to the working directory (the project root).
 pub const DEFAULT_DATA_DIR: &str = "../shared/nesc";
 
-/// The data folder: `explicit`, else `$ALOFT_NESC_DATA`, else [`DEFAULT_DATA_DIR`].
+/// The data folder: `explicit`, else `$ALOFT_NESC_DATA`, else [`DEFAULT_DATA_DIR`] from the
+/// working directory when it holds the data, else [`DEFAULT_DATA_DIR`] from the project the
+/// binary was built in (so that `aloft` run from another directory of this machine still
+/// finds it), else [`DEFAULT_DATA_DIR`] (whose absence the error then names).
 pub fn data_dir(explicit: Option<&str>) -> PathBuf {
     explicit
         .map(PathBuf::from)
         .or_else(|| std::env::var_os("ALOFT_NESC_DATA").map(PathBuf::from))
-        .unwrap_or_else(|| PathBuf::from(DEFAULT_DATA_DIR))
+        .unwrap_or_else(|| {
+            let here = PathBuf::from(DEFAULT_DATA_DIR);
+            let built = Path::new(env!("CARGO_MANIFEST_DIR")).join(DEFAULT_DATA_DIR);
+            if !here.join("Atmospheric_checkcases").is_dir() && built.join("Atmospheric_checkcases").is_dir()
+            {
+                built
+            } else {
+                here
+            }
+        })
 }
 
 /// Check that `dir` looks like NASA's data folder (it holds `Atmospheric_checkcases/`).
