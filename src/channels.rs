@@ -253,23 +253,22 @@ pub fn channel(name: &str) -> Option<&'static ChannelDef> {
 }
 
 /// Where a user finds the channels a simulation has, for error messages.
-pub const WHERE_LISTED: &str =
-    "availableChannels() in JS, available_channels() in Rust and the header of `aloft run`'s CSV list them";
+pub const WHERE_LISTED: &str = "availableChannels() in JS and available_channels() in Rust list them";
 
 /// What to tell a user who named `name`, which is not a channel: the channels it could have
 /// meant among the base channels and `others` (a vehicle's), where there are some. A channel's
-/// name ends with its unit (`elevatorDeflection_deg`): the name written without its unit, or in
-/// other letter case, is meant. Empty, or `"; did you mean 'a'?"` / `"; did you mean 'a' or 'b'?"`.
+/// name ends with its unit (`elevatorDeflection_deg`, `trueAirspeed_nmi_h`) and a component's
+/// with its axis: the name written without them, or in other letter case, is meant. Empty, or `"; did you mean 'a'?"` / `"; did you mean 'a' or 'b'?"`.
 #[must_use]
 pub fn did_you_mean<'a>(name: &str, others: impl Iterator<Item = &'a str>) -> String {
+    // What follows the name in a channel is `_` and its unit (with `_` for `/`: `_ft_s`),
+    // and for a vector's component `_` and the axis.
     let lower = name.to_lowercase();
     let meant = |c: &str| {
         c.eq_ignore_ascii_case(name)
-            || c.strip_prefix(name)
-                .is_some_and(|unit| unit.starts_with('_') && !unit[1..].contains('_'))
             || c.to_lowercase()
                 .strip_prefix(&lower)
-                .is_some_and(|unit| unit.starts_with('_') && !unit[1..].contains('_'))
+                .is_some_and(|rest| rest.starts_with('_'))
     };
     let mut found: Vec<&str> = CHANNELS
         .iter()

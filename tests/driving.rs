@@ -628,6 +628,19 @@ fn a_snapshot_whose_next_event_does_not_fit_its_time_is_refused() {
             "its next event (index 1) is not the one a run is at by its time 0.2 s",
             label,
         );
+        // An RK4 run at the event's step has applied it: a running snapshot there saying it
+        // waits would apply it a step late. (Dormand–Prince may wait there, when memory ran
+        // out for the output it records before applying the event.)
+        let mut at = new();
+        at.run_until(0.5).unwrap();
+        if label == "rk4" {
+            refused(
+                &mut c,
+                &with(&at.snapshot(), 0),
+                "its next event (index 0) is not the one a run is at by its time 0.5 s",
+                label,
+            );
+        }
         // On wasm32 the index used to be cut to 32 bits: 2^32 read as 0.
         refused(
             &mut c,
@@ -720,7 +733,18 @@ fn every_channel_is_listed_whatever_is_recorded_and_a_near_miss_is_named() {
         .unwrap_err()
         .to_string();
     assert!(
-        e.contains("observation: 'elevatorDeflection' is not a channel of this simulation; did you mean 'elevatorDeflection_deg'? (availableChannels() in JS, available_channels() in Rust"),
+        e.contains("observation: 'elevatorDeflection' is not a channel of this simulation; did you mean 'elevatorDeflection_deg'? (availableChannels() in JS and available_channels() in Rust"),
+        "{e}"
+    );
+    // A unit with an underscore (for its slash), a vector's components.
+    let e = s
+        .set_observation(&["trueAirspeed".into()])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("did you mean 'trueAirspeed_nmi_h'?"), "{e}");
+    let e = s.set_observation(&["eulerangle".into()]).unwrap_err().to_string();
+    assert!(
+        e.contains("did you mean 'eulerAngle_deg_Yaw', 'eulerAngle_deg_Pitch' or 'eulerAngle_deg_Roll'?"),
         "{e}"
     );
     let e = s
@@ -957,6 +981,29 @@ fn a_run_the_full_recorder_stopped_goes_on_with_a_new_recording() {
     assert!(s.stop().is_none());
     s.step().unwrap();
     assert_eq!(s.recorder().time(), [t, t + 0.5]);
+    // A stop condition that fires when the recorder has no room for its final sample: the
+    // stop is the condition's (a new recording does not lift it), and the error says the
+    // sample is lost.
+    let mut w = v.clone();
+    w["stop"] = json!({ "ground": false, "when": [{ "channel": "time", "above": 499_999.75 }] });
+    let mut s = sim(&w);
+    let e = s.step_n(max as u64).unwrap_err().to_string();
+    assert!(
+        e.contains("stop condition 0: time above 499999.75 (at t = 499999.75")
+            && e.ends_with(
+                "its final sample is not recorded: the recorder is full (1000000 samples per channel)"
+            ),
+        "{e}"
+    );
+    assert_eq!(
+        s.stop().map(|s| s.reason),
+        Some(aloft::sim::StopReason::Condition(0))
+    );
+    s.set_recording(&RecordSpec::All).unwrap();
+    assert_eq!(
+        s.stop().map(|s| s.reason),
+        Some(aloft::sim::StopReason::Condition(0))
+    );
     let mut ground = sim(&dropped_cannonball());
     ground.run().unwrap();
     assert!(ground.stop().is_some());

@@ -105,6 +105,42 @@ fn a_trim_of_inputs_the_models_ignore_names_them() {
 }
 
 #[test]
+fn an_inverted_trim_is_found_from_either_side_of_180_degrees_of_roll() {
+    // The README's F-16 trimmed inverted (roll varied, p_dot zeroed): the trim lies just past
+    // ±180° of roll, which the solver reaches from 179° by wrapping (a bound at 180° held it
+    // there, and the trim failed), from −179° directly, and from −181° and 181°; the trimmed roll is reported within [−180°, 180°).
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/f16_throttle_step.json");
+    let base: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let mut rolls = Vec::new();
+    for start in ["179 deg", "-179 deg", "-181 deg", "181 deg"] {
+        let mut v = base.clone();
+        v["trim"]["vary"].as_array_mut().unwrap().push("roll".into());
+        v["trim"]["zero"] = serde_json::json!(["u_dot", "w_dot", "q_dot", "p_dot"]);
+        v["initial"]["attitude"]["roll"] = start.into();
+        let scenario = aloft::scenario::Scenario::from_value(&v, &models()).unwrap();
+        let s = Simulation::new(scenario).unwrap_or_else(|e| panic!("from {start}: {e}"));
+        let roll = s
+            .trim()
+            .unwrap()
+            .values
+            .iter()
+            .find(|(n, _)| n == "roll_deg")
+            .unwrap()
+            .1;
+        assert!(
+            (-180.0..180.0).contains(&roll) && roll.abs() > 179.0,
+            "from {start}: {roll}"
+        );
+        rolls.push(roll);
+    }
+    assert!(
+        rolls.windows(2).all(|w| (w[0] - w[1]).abs() < 1e-6),
+        "one trim: {rolls:?}"
+    );
+}
+
+#[test]
 fn a_trim_keeps_the_pitch_within_90_degrees() {
     // The same F-16 at 10 ft/s cannot fly level: the solver used to wander to a pitch of
     // 810° and a throttle of 20; the pitch now stays within ±90°, and the trim fails there.

@@ -299,6 +299,11 @@ fn an_event_that_cannot_be_applied_stops_the_run_where_it_is() {
             s.step().unwrap_err().to_string().contains("the run stopped"),
             "{method}"
         );
+        // Its snapshot restores (the final sample is counted as the output at 0.5 s).
+        let snap = s.snapshot();
+        let mut twin = f16_with_events(events.clone(), method);
+        twin.restore(&snap).unwrap_or_else(|e| panic!("{method}: {e}"));
+        assert_eq!(twin.snapshot(), snap, "{method}");
         let mut b = aloft::sim::Batch::new(s.scenario().clone(), 2).unwrap();
         for _ in 0..100 {
             b.step();

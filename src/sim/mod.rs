@@ -808,14 +808,36 @@ impl Simulation {
     /// Record the current state as a stopping run's final sample, at its time whatever the
     /// output grid.
     fn record_final(&mut self) -> Result<()> {
+        let due = self.output_due_now();
         if !self.recorder.is_on() {
+            self.next_output += u64::from(due);
             return Ok(());
         }
         let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
         let next = self.next_output;
         let r = self.record(&o);
-        self.next_output = next;
+        // The sample is the output due now, if one is (counted as the run counts its
+        // outputs, so a snapshot of the stopped run restores), recorded or lost to a full
+        // recorder; else one off the grid. A sample memory ran out for is pending, and
+        // counted when it is recorded.
+        let pending = r.is_err() && self.pending_sample;
+        if !pending {
+            self.next_output = next + u64::from(due);
+        }
         r
+    }
+
+    /// Whether the output `next_output` counts is due at the current time: RK4 at an output
+    /// step, Dormand–Prince at an output time.
+    fn output_due_now(&self) -> bool {
+        match &self.stepper {
+            Stepper::Rk4 { every, .. } => {
+                self.steps % every == 0
+                    && self.t == self.step_grid.at(self.steps)
+                    && self.next_output == self.steps / every
+            }
+            Stepper::Dopri { .. } => self.output_grid.at(self.next_output) == self.t,
+        }
     }
 
     /// The sample memory ran out for, if any.
@@ -876,14 +898,13 @@ impl Simulation {
             if let Err(failed) = apply_event(&mut self.model.vehicle, e) {
                 // The run cannot go on as its scenario says: it stops at the state it has
                 // reached, which is its final sample, with the event not applied.
-                let recorded = self.record_final();
                 let t = self.t;
-                let e = self.stop_now(
-                    StopReason::NonFinite,
-                    format!("{failed}; the run is kept to t = {t} s, before the event"),
-                );
-                recorded?;
-                return Err(e);
+                return self
+                    .stop_with_final_sample(
+                        StopReason::NonFinite,
+                        format!("{failed}; the run is kept to t = {t} s, before the event"),
+                    )
+                    .map(|()| true);
             }
             apply_state_event(&mut self.x[N_RIGID..], e);
             self.next_event += 1;
@@ -1162,15 +1183,26 @@ impl Simulation {
         }
         self.x.copy_from_slice(&x);
         self.t = t;
-        let recorded = self.record_final();
-        if self.stopped.is_some() {
-            // The recorder was full: that is the stop.
-            return recorded;
-        }
-        // The run stops here even when memory for its last sample ran out (the error then).
         let reason = self.probes[k].reason();
         let message = self.describe(reason);
+        self.stop_with_final_sample(reason, message)
+    }
+
+    /// Stop the run at its current state for `reason`, recording that state as its final
+    /// sample. The stop is `reason`'s even when the sample cannot be recorded: a full
+    /// recorder then only costs the sample (the error says so; its stop is not the full
+    /// recorder's, which `set_recording` would lift), and memory that ran out leaves it
+    /// pending (that error then). `Ok` for a normal stop with its sample recorded.
+    fn stop_with_final_sample(&mut self, reason: StopReason, message: String) -> Result<()> {
+        let recorded = self.record_final();
+        let full = self.stopped.take().is_some();
+        let text = format!("{message} (at t = {} s)", self.t);
         let e = self.stop_now(reason, message);
+        if full {
+            return Err(Error::Simulation(format!(
+                "{text}; its final sample is not recorded: the recorder is full ({MAX_SAMPLES} samples per channel)"
+            )));
+        }
         recorded?;
         if reason.is_normal() {
             Ok(())

@@ -227,7 +227,11 @@ impl Simulation {
         let consistent = match &self.stepper {
             Stepper::Rk4 { h, .. } => {
                 let step = |at: f64| (at / h).round() as u64;
-                applied.is_none_or(|at| step(at) <= r.steps) && waiting.is_none_or(|at| step(at) >= r.steps)
+                // An event due at the current step is applied with it; one left waiting
+                // there is a run stopped because it could not be applied.
+                applied.is_none_or(|at| step(at) <= r.steps)
+                    && waiting
+                        .is_none_or(|at| step(at) > r.steps || (step(at) == r.steps && r.stopped.is_some()))
             }
             Stepper::Dopri { .. } => applied.is_none_or(|at| at <= r.t) && waiting.is_none_or(|at| at >= r.t),
         };

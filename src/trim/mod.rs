@@ -103,15 +103,17 @@ fn residuals(model: &mut Model, ic: &InitialConditions, spec: &TrimSpec) -> [f64
     [a_b.x, a_b.y, a_b.z, dx[10], dx[11], dx[12]]
 }
 
-/// The range a trim keeps a quantity in: pitch within ±90° and roll within ±180° (beyond
-/// them an Euler angle names an attitude it names already, and a solver that wanders there
-/// has lost the trim); inputs are free (a model limits them where it reads them).
-fn bounds(v: TrimVariable) -> (f64, f64) {
+/// The value a solver step proposes for `v`: pitch held within ±90° (beyond it the Euler
+/// angles name an attitude they name already with another roll and yaw, and a solver that
+/// wanders there has lost the trim), roll wrapped into [−180°, 180°) (an inverted trim just
+/// past 180° is the one just past −180°), an input as it is (a model limits it where it
+/// reads it).
+fn trial(v: TrimVariable, x: f64) -> f64 {
     use std::f64::consts::{FRAC_PI_2, PI};
     match v {
-        TrimVariable::Pitch => (-FRAC_PI_2, FRAC_PI_2),
-        TrimVariable::Roll => (-PI, PI),
-        TrimVariable::Input(_) => (f64::NEG_INFINITY, f64::INFINITY),
+        TrimVariable::Pitch => x.clamp(-FRAC_PI_2, FRAC_PI_2),
+        TrimVariable::Roll => (x + PI).rem_euclid(2.0 * PI) - PI,
+        TrimVariable::Input(_) => x,
     }
 }
 
@@ -172,7 +174,7 @@ pub fn trim(model: &mut Model, ic: &mut InitialConditions, spec: &TrimSpec) -> R
     let n = spec.vary.len();
     let zeroed = |r: &[f64; 6]| -> Vec<f64> { spec.zero.iter().map(|&k| r[k]).collect() };
     let norm2 = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>();
-    let mut x: Vec<f64> = spec.vary.iter().map(|&v| get(model, ic, v)).collect();
+    let mut x: Vec<f64> = spec.vary.iter().map(|&v| trial(v, get(model, ic, v))).collect();
     let apply = |model: &mut Model, ic: &mut InitialConditions, x: &[f64]| {
         for (&v, &xv) in spec.vary.iter().zip(x) {
             set(model, ic, v, xv);
@@ -203,15 +205,8 @@ pub fn trim(model: &mut Model, ic: &mut InitialConditions, spec: &TrimSpec) -> R
             .vary
             .iter()
             .zip(x)
-            .filter(|(&v, &x)| {
-                let (lo, hi) = bounds(v);
-                x == lo || x == hi
-            })
-            .map(|(v, x)| match v {
-                TrimVariable::Pitch => format!("pitch is at its limit, {} deg", x / DEG),
-                TrimVariable::Roll => format!("roll is at its limit, {} deg", x / DEG),
-                TrimVariable::Input(_) => unreachable!("inputs have no trim limits"),
-            })
+            .filter(|(&v, &x)| v == TrimVariable::Pitch && x.abs() == std::f64::consts::FRAC_PI_2)
+            .map(|(_, x)| format!("pitch is at its limit, {} deg", x / DEG))
             .collect();
         let limits = if at_limit.is_empty() {
             String::new()
@@ -297,10 +292,7 @@ pub fn trim(model: &mut Model, ic: &mut InitialConditions, spec: &TrimSpec) -> R
                     .iter()
                     .zip(&step)
                     .zip(&spec.vary)
-                    .map(|((a, b), &v)| {
-                        let (lo, hi) = bounds(v);
-                        (a + b).clamp(lo, hi)
-                    })
+                    .map(|((a, b), &v)| trial(v, a + b))
                     .collect();
                 apply(model, ic, &trial);
                 let t6 = residuals(model, ic, spec);

@@ -185,7 +185,8 @@ impl JsSimulation {
     }
 
     /// Record from now on: "all", "off", or `{ channels: [...] }`; the history so far is
-    /// dropped and the current state is the first sample.
+    /// dropped and the current state is the first sample. A run the full recorder stopped
+    /// goes on.
     #[wasm_bindgen(js_name = setRecording)]
     pub fn set_recording(
         &mut self,

@@ -227,7 +227,7 @@ impl JsSimulation {
     /// stop condition ends the call early without error; `stopReason` says which). A bad
     /// `n` changes nothing; a run that cannot go on (a state that is not finite, a full
     /// recorder) throws, keeping everything up to its last good step; stepping a stopped
-    /// run throws until `reset()`.
+    /// run throws until `reset()` (or, for a full recorder, `setRecording`).
     pub fn step(&mut self, n: Option<super::types::NumberArg>) -> Result<(), JsError> {
         let n = step_count(n)?;
         self.inner.step_n(n).map_err(js_error)

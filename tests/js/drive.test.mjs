@@ -297,8 +297,9 @@ test("a batch holds an action over n steps, and starts and blows on each member 
   const initial = { ...s.initial, altitude: "2000 m" };
   batch.resetTo(1, initial);
   assert.equal(batch.time(1), 0);
+  const started = batch.snapshot(1);
   assert.throws(() => batch.resetTo(1, { ...initial, altitude: "nowhere" }), /altitude/);
-  assert.equal(batch.time(1), 0, "a failed resetTo changes nothing");
+  assert.deepEqual(batch.snapshot(1), started, "a failed resetTo changes nothing");
   batch.setWind(2, [0, 20, 0]);
   assert.throws(() => batch.setWind(2, [0, NaN, 0]), /setWind: wind\[1\]: number is not finite/);
   assert.throws(() => batch.setWind(3, null), /setWind: i must be a simulation index from 0 to 2, got 3/);
@@ -315,7 +316,6 @@ test("a batch holds an action over n steps, and starts and blows on each member 
   mine.observe(one);
   assert.deepEqual(obs.subarray(n, 2 * n), one, "member 1 flies as a lone simulation resetTo the same start");
   assert.ok(at(2, "beta_rad") !== at(0, "beta_rad"), "the wind blows on member 2");
-  batch.setWind(2, null);
   batch.reset(2);
   batch.step(35);
   lone.reset();
@@ -323,5 +323,13 @@ test("a batch holds an action over n steps, and starts and blows on each member 
   batch.observe(obs);
   lone.observe(one);
   assert.deepEqual(obs.subarray(2 * n, 3 * n), one, "reset(i) clears the wind");
+  // null gives the scenario's wind back.
+  batch.setWind(2, [0, 20, 0]);
+  batch.setWind(2, null);
+  batch.step();
+  lone.step();
+  batch.observe(obs);
+  lone.observe(one);
+  assert.deepEqual(obs.subarray(2 * n, 3 * n), one, "setWind(i, null): the scenario's wind");
   for (const o of [lone, batch, mine]) o.free();
 });

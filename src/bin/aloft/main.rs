@@ -33,8 +33,8 @@ usage:
   aloft verify [--data DIR] [--case ID]... [--scenario FILE]... [--json]
       Run the NESC check-cases (default: all defined) and compare them with NASA's data.
       DIR is the folder that holds Atmospheric_checkcases/ (default: $ALOFT_NESC_DATA,
-      else ../shared/nesc from here or from the project aloft was built in); the DAVE-ML models the cases name (nesc:All_models/...) are
-      read from it too. Case ids are NASA's (see `aloft cases`). --scenario verifies a
+      else ../shared/nesc from here or from the project aloft was built in); the DAVE-ML
+      models the cases name (nesc:All_models/...) are read from it too. Case ids are NASA's (see `aloft cases`). --scenario verifies a
       scenario file of your own that has a verification section (an edited check-case).
       Exit status: 0 verified; 1 not verified (a channel fails, a NASA file differs from
       the one the case pins, listed files are missing, or nothing was compared); 2 bad
