@@ -499,3 +499,51 @@ fn a_batch_reads_back_the_trimmed_controls_it_flies() {
     assert_eq!(batch.sim(1).state_vector(), untouched.sim(1).state_vector());
     assert!(batch.controls(&mut controls[1..]).is_err());
 }
+
+/// The README's F-16 example with `edit` applied, built (or its error).
+fn example_with(edit: impl FnOnce(&mut serde_json::Value)) -> aloft::Result<Simulation> {
+    let path =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios/f16_throttle_step.json");
+    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    edit(&mut v);
+    Simulation::new(aloft::scenario::Scenario::from_value(&v, &models())?)
+}
+
+#[test]
+fn bind_reads_what_it_names_and_refuses_a_slip_of_a_flight_quantity_name() {
+    // F16_aero is the third model; its input alpha (angleOfAttack) reads the flight quantity.
+    let aero = |v: &mut serde_json::Value, bind: serde_json::Value| v["vehicle"]["models"][2]["bind"] = bind;
+    let run = |mut s: Simulation| {
+        s.run_until(2.0).unwrap();
+        s.recorder().digest()
+    };
+    let plain = run(example_with(|_| {}).unwrap());
+    // Bound to what its name reads anyway: the same run, bit for bit.
+    let same = example_with(|v| aero(v, serde_json::json!({ "alpha": "angleOfAttack" }))).unwrap();
+    assert_eq!(run(same), plain);
+    // A slip of the flight quantity's name is refused, not made a vehicle input.
+    let e = example_with(|v| aero(v, serde_json::json!({ "alpha": "angleOfAtack" })))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bind: input alpha reads 'angleOfAtack', which is not a flight quantity, an earlier model's output or a state; did you mean 'angleOfAttack'? (\"input:angleOfAtack\" makes it a vehicle input of that name)"),
+        "{e}"
+    );
+    // input:NAME makes a vehicle input, which the scenario must then give a value.
+    let e = example_with(|v| aero(v, serde_json::json!({ "alpha": "input:alphaIn" })))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("must be given a value: alphaIn (F16_aero"), "{e}");
+    let held = example_with(|v| {
+        aero(v, serde_json::json!({ "alpha": "input:alphaIn" }));
+        v["vehicle"]["inputs"]["alphaIn"] = 2.0.into();
+        v.as_object_mut().unwrap().remove("trim");
+    })
+    .unwrap();
+    assert_eq!(held.input("alphaIn"), Some(2.0));
+    // An input the model does not have.
+    let e = example_with(|v| aero(v, serde_json::json!({ "nope": "mach" })))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("bind: the model has no input 'nope'"), "{e}");
+}

@@ -370,6 +370,37 @@ fn same(a: &str, b: &str) -> bool {
     a.eq_ignore_ascii_case(b)
 }
 
+/// The edit distance between `a` and `b` in ASCII letters of either case (insertions,
+/// deletions, substitutions and swaps of neighbours each count one).
+fn distance(a: &str, b: &str) -> usize {
+    let (a, b) = (
+        a.to_ascii_lowercase().into_bytes(),
+        b.to_ascii_lowercase().into_bytes(),
+    );
+    // Rows i−2, i−1 and i of the optimal-string-alignment table.
+    let mut two_back = vec![0; b.len() + 1];
+    let mut back: Vec<usize> = (0..=b.len()).collect();
+    for i in 1..=a.len() {
+        let mut row = vec![i; b.len() + 1];
+        for j in 1..=b.len() {
+            let cost = usize::from(a[i - 1] != b[j - 1]);
+            row[j] = (back[j] + 1).min(row[j - 1] + 1).min(back[j - 1] + cost);
+            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
+                row[j] = row[j].min(two_back[j - 2] + 1);
+            }
+        }
+        two_back = std::mem::replace(&mut back, row);
+    }
+    back[b.len()]
+}
+
+/// Whether `b` is a typing slip away from the name `a` (other than `a` itself): at most one
+/// edit in a name of up to eight letters, two in a longer one.
+fn near(a: &str, b: &str) -> bool {
+    let d = distance(a, b);
+    d > 0 && d <= if a.len() <= 8 { 1 } else { 2 }
+}
+
 /// Factor from unit `from` to unit `to` (1 when the strings are the same), checking that they
 /// measure the same thing.
 fn conversion(from: &str, to: &str) -> std::result::Result<f64, String> {
@@ -502,21 +533,28 @@ impl Vehicle {
                 if !v.is_input() {
                     continue;
                 }
-                let wanted = ms
+                let bound = ms
                     .bind
                     .iter()
                     .find(|(t, _)| *t == v.id || *t == v.name)
-                    .map_or(v.name.as_str(), |(_, s)| s.as_str());
+                    .map(|(_, s)| s.as_str());
+                // `input:NAME` binds to the vehicle input NAME whatever else has that name.
+                let forced = bound.and_then(|b| b.strip_prefix("input:"));
+                let wanted = forced.or(bound).unwrap_or(v.name.as_str());
                 let bad_unit =
                     |what: &str, e: String| err(format!("input {} ({}) read from {what}: {e}", v.id, v.name));
                 // 1. The output of an earlier model (the nearest one before).
-                let producer = instances.iter().enumerate().rev().find_map(|(m, inst)| {
-                    inst.model
-                        .variables()
-                        .iter()
-                        .position(|o| o.is_output && same(&o.name, wanted))
-                        .map(|o| (m, o))
-                });
+                let producer = if forced.is_some() {
+                    None
+                } else {
+                    instances.iter().enumerate().rev().find_map(|(m, inst)| {
+                        inst.model
+                            .variables()
+                            .iter()
+                            .position(|o| o.is_output && same(&o.name, wanted))
+                            .map(|o| (m, o))
+                    })
+                };
                 if let Some((m, o)) = producer {
                     let out = &instances[m].model.variables()[o];
                     let scale = conversion(&out.units, &v.units)
@@ -530,7 +568,11 @@ impl Vehicle {
                     continue;
                 }
                 // 2. A vehicle state.
-                if let Some(s) = spec.states.iter().position(|s| same(&s.name, wanted)) {
+                if let Some(s) = spec
+                    .states
+                    .iter()
+                    .position(|s| forced.is_none() && same(&s.name, wanted))
+                {
                     let unit = v
                         .unit()
                         .map_err(|e| bad_unit(&format!("the state {}", spec.states[s].name), e))?;
@@ -553,8 +595,9 @@ impl Vehicle {
                     continue;
                 }
                 // 3. A flight quantity (by name, then by varID).
-                if let Some((s, sig)) =
-                    signal(wanted).or_else(|| if wanted == v.name { signal(&v.id) } else { None })
+                if let Some((s, sig)) = signal(wanted)
+                    .or_else(|| if wanted == v.name { signal(&v.id) } else { None })
+                    .filter(|_| forced.is_none())
                 {
                     let unit = unit_as(model, k, sig.dim, &format!("the flight quantity {}", sig.name))
                         .map_err(|e| err(e.to_string()))?;
@@ -568,7 +611,31 @@ impl Vehicle {
                     });
                     continue;
                 }
-                // 4. A vehicle input, shared by every model input of that name.
+                // 4. A vehicle input, shared by every model input of that name. A bind that
+                // lands here by a name a letter or two from a flight quantity, an earlier
+                // model's output or a state is taken for a typo (a model default would
+                // otherwise fly it silently as a constant), unless it says `input:`.
+                if let (Some(b), None) = (bound, forced) {
+                    let outputs = instances.iter().flat_map(|inst| {
+                        inst.model
+                            .variables()
+                            .iter()
+                            .filter(|o| o.is_output)
+                            .map(|o| o.name.as_str())
+                    });
+                    let known = SIGNALS
+                        .iter()
+                        .map(|s| s.name)
+                        .chain(outputs)
+                        .chain(spec.states.iter().map(|s| s.name.as_str()));
+                    if let Some(meant) = known.filter(|c| near(c, b)).min_by_key(|c| distance(c, b)) {
+                        return Err(err(format!(
+                            "bind: input {} reads '{b}', which is not a flight quantity, an earlier model's output or a \
+                             state; did you mean '{meant}'? (\"input:{b}\" makes it a vehicle input of that name)",
+                            v.id
+                        )));
+                    }
+                }
                 let n = match inputs.iter().position(|d| same(&d.name, wanted)) {
                     Some(n) => n,
                     None => {
@@ -1257,5 +1324,30 @@ fn channel_name(name: &str, units: &str) -> String {
         name.to_string()
     } else {
         format!("{name}_{units}")
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{distance, near};
+
+    #[test]
+    fn typing_slips_are_one_or_two_edits() {
+        for (a, b, d) in [
+            ("angleOfAttack", "angleOfAtack", 1),
+            ("angleOfAttack", "ANGLEOFATTACK", 0),
+            ("mach", "mahc", 1),
+            ("mach", "mach2", 1),
+            ("trueAirspeed", "truAirsped", 2),
+            ("abc", "", 3),
+            ("", "", 0),
+            ("kitten", "sitting", 3),
+        ] {
+            assert_eq!(distance(a, b), d, "{a} {b}");
+            assert_eq!(distance(b, a), d, "{b} {a}");
+        }
+        assert!(near("angleOfAttack", "angleOfAtack") && near("trueAirspeed", "truAirsped"));
+        assert!(near("mach", "mahc") && !near("mach", "mach") && !near("mach", "machCmd"));
+        assert!(!near("latitude", "latitudeCmd") && !near("mach", "much2"));
     }
 }
