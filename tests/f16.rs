@@ -259,6 +259,16 @@ fn invariant_circling_the_equator_at_the_date_line_crosses_both_cleanly() {
         largest_step(lon)
     );
     assert!(largest_step(channel(&sim, "eulerAngle_deg_Yaw")) < 5.0);
+    // Its ground track is one line through ±180° (not two pieces at the edges of a ±180° map).
+    let track = aloft::plot::ground_track(sim.recorder(), &[]).unwrap();
+    assert_eq!(track.ours.pieces.len(), 1);
+    let x: Vec<f64> = track.ours.pieces[0].iter().map(|p| p.0).collect();
+    assert!(largest_step(&x) < 0.01, "{}", largest_step(&x));
+    let (lo, hi) = x.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &v| {
+        (a.min(v), b.max(v))
+    });
+    let across = |edge: f64| lo < edge && hi > edge;
+    assert!((across(180.0) || across(-180.0)) && hi - lo < 1.0, "{lo} to {hi}");
     // Within a few radii of the circle around (0, 180).
     let radius_deg = 18_228.36 / 364_567.2;
     for (la, lo) in lat.iter().zip(lon) {

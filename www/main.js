@@ -30,6 +30,26 @@ function fmt(x) {
   return a >= 1e-3 && a < 1e5 ? x.toPrecision(4) : x.toExponential(3);
 }
 
+/** Whether `v` is a plain JSON object (not null, not an array). */
+function isObject(v) {
+  return typeof v === "object" && v !== null && !Array.isArray(v);
+}
+
+/** Two numbers compared in the table (distance, diameter + floor): four significant digits,
+ *  or as many more as it takes to show which is the larger, so the verdict can be read off. */
+function fmtPair(a, b) {
+  if (![a, b].every(Number.isFinite) || a === b) return [fmt(a), fmt(b)];
+  for (let digits = 4; digits <= 17; digits++) {
+    const show = (x) => {
+      const m = Math.abs(x);
+      return x === 0 ? "0" : m >= 1e-3 && m < 1e5 ? x.toPrecision(digits) : x.toExponential(digits - 1);
+    };
+    const [sa, sb] = [show(a), show(b)];
+    if (sa !== sb) return [sa, sb];
+  }
+  return [fmt(a), fmt(b)];
+}
+
 /** A readout value: ten significant digits, enough to tell the tools apart. */
 function fmtValue(x) {
   if (x === null || x === undefined || !Number.isFinite(x)) return "–";
@@ -176,9 +196,10 @@ function renderSummary(report) {
     tr.dataset.pass = String(c.pass);
     tr.dataset.withinFamily = String(c.within_family);
     if (!c.within_family && c.pass) tr.title = `passes on the floor (${c.floor_basis}): distance exceeds the diameter by less than the resolution to which it is known`;
+    const [distance, bound] = fmtPair(c.distance, c.diameter + c.floor);
     const cells = [
       c.name, c.unit, fmt(c.max_err), c.t_max_err.toFixed(1), fmt(c.envelope),
-      c.ratio === null ? "–" : c.ratio.toFixed(3), fmt(c.distance), fmt(c.diameter + c.floor),
+      c.ratio === null ? "–" : c.ratio.toFixed(3), distance, bound,
       c.pass ? (c.within_family ? "pass" : "pass (floor)") : "FAIL",
     ];
     cells.forEach((text, i) => {
@@ -339,9 +360,9 @@ function timeAt(fig, event, clamp = false) {
 
 function setWindow(t0, t1) {
   const end = view.duration;
-  // No narrower than a two-thousandth of the run (a few output steps): zooming further
-  // shows nothing new between the recorded samples.
-  const least = end / 2000;
+  // No narrower than four output steps (or a two-thousandth of a long run): a narrower window
+  // could hold no recorded sample at all, and shows nothing new between them.
+  const least = Math.max(end / 2000, 4 * view.outputStep);
   if (t1 - t0 < least) {
     const mid = 0.5 * (t0 + t1);
     [t0, t1] = [mid - least / 2, mid + least / 2];
@@ -353,6 +374,8 @@ function setWindow(t0, t1) {
     const a = Math.max(0, Math.min(t0, end - span));
     windowT = [a, a + span];
   }
+  // A readout of the old window would describe a time the figures may no longer show.
+  hideReadout();
   drawAll();
 }
 
@@ -407,6 +430,11 @@ function hideReadout() {
   $("#readout").hidden = true;
 }
 
+// A touch anywhere but on a figure puts a tap's readout away.
+document.addEventListener("pointerdown", (e) => {
+  if (e.pointerType !== "mouse" && !(e.target instanceof HTMLCanvasElement)) hideReadout();
+});
+
 /** Pointer readout, drag to zoom, wheel to zoom, double click to reset, on every time figure. */
 function wireFigure(fig) {
   const canvas = fig.querySelector("canvas");
@@ -430,14 +458,8 @@ function wireFigure(fig) {
       pending = null;
     });
   };
-  canvas.addEventListener("pointermove", (e) => {
-    if (!view) return;
-    if (drag) {
-      const t = timeAt(fig, e, true);
-      redraw({ selection: [drag.t, t] });
-      hideReadout();
-      return;
-    }
+  // The readout at the pointer (hover, or a touch that does not drag).
+  const readAt = (e) => {
     const t = timeAt(fig, e);
     if (t === null) {
       hideReadout();
@@ -448,9 +470,24 @@ function wireFigure(fig) {
     if (!r) return;
     redraw({ cursor: r.t });
     showReadout(fig, e, r);
+  };
+  canvas.addEventListener("pointermove", (e) => {
+    if (!view) return;
+    // A press becomes a drag (to zoom) once it has moved a few pixels; a finger's jitter
+    // before that leaves the readout, as a still mouse would.
+    if (drag && (drag.moved || Math.abs(e.clientX - drag.x) > 6)) {
+      drag.moved = true;
+      const t = timeAt(fig, e, true);
+      redraw({ selection: [drag.t, t] });
+      hideReadout();
+      return;
+    }
+    if (drag && e.pointerType !== "mouse") return;
+    readAt(e);
   });
-  canvas.addEventListener("pointerleave", () => {
-    if (drag) return;
+  canvas.addEventListener("pointerleave", (e) => {
+    // A finger leaves as it lifts: its readout stays until the next touch elsewhere.
+    if (drag || e.pointerType !== "mouse") return;
     hideReadout();
     if (view) redraw({});
   });
@@ -464,9 +501,12 @@ function wireFigure(fig) {
     if (!drag) return;
     const start = drag;
     drag = null;
-    if (Math.abs(e.clientX - start.x) > 6) {
+    if (start.moved || Math.abs(e.clientX - start.x) > 6) {
       const t = timeAt(fig, e, true);
       setWindow(Math.min(start.t, t), Math.max(start.t, t));
+    } else if (view && e.pointerType !== "mouse") {
+      // A tap: the readout there (a touch has no hover to show it).
+      readAt(e);
     } else {
       redraw({});
     }
@@ -581,7 +621,7 @@ async function showNow(id, edited = null, complete = false) {
     })));
     $("#timing").textContent =
       `aloft flew ${fmtValue(view.duration)} s of this ${edited ? "scenario" : "case"} in ${view.runMs.toFixed(1)} ms in your browser` +
-      (edited ? "." : ` (verification, with its second run, ${view.verifyMs.toFixed(1)} ms).`) +
+      (edited || !view.hasData ? "." : ` (verification, with its second run, ${view.verifyMs.toFixed(1)} ms).`) +
       (view.stopReason ? ` The run stopped early: ${view.stopReason}.` : "");
     const notices = [...view.notices(), ...failed.filter((f) => !view.notices().some((n) => n.startsWith(f))).map((f) => `${f} did not load and is left out`)];
     const list = $("#notices");
@@ -648,8 +688,10 @@ function decodeScenario(text) {
  */
 function fromHash() {
   const params = new URLSearchParams(location.hash.slice(1));
-  const id = params.get("case");
-  if (id === null) return null;
+  const written = params.get("case");
+  if (written === null) return null;
+  // NASA's names are accepted too: 13.1 for 13p1, 1 for 01.
+  const id = [written, written.replace(".", "p"), written.padStart(2, "0")].find((c) => aloft.caseIds().includes(c)) ?? written;
   if (!aloft.caseIds().includes(id)) {
     return { id: null, edited: null, problem: `This link names case '${id}', which is not one of aloft's check-cases (${aloft.caseIds().join(", ")}).` };
   }
@@ -819,6 +861,17 @@ function fillFields() {
     if (el.tagName === "SELECT") el.value = value ?? el.options[0].value;
     else el.value = value === undefined || value === null || typeof value === "object" ? "" : String(value);
   }
+  // The angles the trim varies: what is written there is only where the trim starts.
+  for (const angle of ["pitch", "roll"]) {
+    const label = $(`#editor-form [data-path="initial.attitude.${angle}"]`).closest("label");
+    label.querySelector(".trim-note")?.remove();
+    if (Array.isArray(draft.trim?.vary) && draft.trim.vary.includes(angle)) {
+      const note = document.createElement("small");
+      note.className = "trim-note";
+      note.textContent = " (the trim sets it; this is where it starts)";
+      label.append(note);
+    }
+  }
   renderModels();
 }
 
@@ -960,7 +1013,9 @@ for (const sel of ["#velocity-mode", "#vehicle-mode", "#wind-mode", "#integrator
 $("#editor-form").addEventListener("input", (e) => {
   if (e.target.id === "scenario-json") {
     try {
-      draft = JSON.parse(e.target.value);
+      const parsed = JSON.parse(e.target.value);
+      if (!isObject(parsed)) return; // Run says what is wrong with it
+      draft = parsed;
       fillModes();
       fillFields();
       clearFieldErrors();
@@ -979,12 +1034,18 @@ $("#editor-reset").addEventListener("click", async () => {
 $("#editor-form").addEventListener("submit", async (e) => {
   e.preventDefault();
   clearFieldErrors();
+  let parsed;
   try {
-    draft = JSON.parse($("#scenario-json").value);
+    parsed = JSON.parse($("#scenario-json").value);
   } catch (err) {
     showFieldError(`scenario JSON: ${err.message}`);
     return;
   }
+  if (!isObject(parsed)) {
+    showFieldError(`scenario JSON: expected an object ({ "planet": ..., "vehicle": ..., ... }), got ${parsed === null ? "null" : Array.isArray(parsed) ? "an array" : typeof parsed}`);
+    return;
+  }
+  draft = parsed;
   const id = shown?.id ?? select.value;
   const unmodified = sameScenario(draft, caseBase) && Object.keys(uploads).length === 0;
   $("#editor-run").disabled = true;

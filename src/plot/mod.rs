@@ -235,18 +235,39 @@ pub struct TrackFigure {
     pub tools: Vec<Curve>,
 }
 
-/// The ground track of a run and the tools that report latitude and longitude. A track that
-/// crosses the date line is split there instead of drawn across the map.
+/// Longitudes made continuous: each the one of the values 360° apart nearest the one before,
+/// the first the one nearest `near`. A track across the date line (case 16) or circling a
+/// pole (case 15) is then one line, not pieces at both edges of a ±180° map.
+fn continuous(lon: &[f64], near: f64) -> Vec<f64> {
+    let mut prev = near;
+    lon.iter()
+        .map(|&l| {
+            if l.is_finite() {
+                prev += wrap_deg(l - prev);
+                prev
+            } else {
+                l
+            }
+        })
+        .collect()
+}
+
+/// The ground track of a run and the tools that report latitude and longitude, longitudes
+/// continuous from aloft's start ([`continuous`]): past ±180° they go on (181° is −179°).
 #[must_use]
 pub fn ground_track(ours: &Recorder, tools: &[ToolData]) -> Option<TrackFigure> {
+    let ours_lon = ours.channel("longitude_deg")?;
+    let start = ours_lon.iter().copied().find(|l| l.is_finite()).unwrap_or(0.0);
     let track = |lon: &[f64], lat: &[f64]| {
-        pieces(
-            lon.iter().copied().zip(lat.iter().copied()).map(|(x, y)| (y, x)),
-            true,
-        )
-        .into_iter()
-        .map(|p| p.into_iter().map(|(y, x)| (x, y)).collect())
-        .collect()
+        let piece: Vec<(f64, f64)> = continuous(lon, start)
+            .into_iter()
+            .zip(lat.iter().copied())
+            .collect();
+        if piece.is_empty() {
+            Vec::new()
+        } else {
+            vec![piece]
+        }
     };
     let with_track: Vec<&ToolData> = tools
         .iter()
@@ -255,7 +276,7 @@ pub fn ground_track(ours: &Recorder, tools: &[ToolData]) -> Option<TrackFigure> 
     Some(TrackFigure {
         ours: Curve {
             label: "aloft".into(),
-            pieces: track(ours.channel("longitude_deg")?, ours.channel("latitude_deg")?),
+            pieces: track(ours_lon, ours.channel("latitude_deg")?),
         },
         tool_ids: with_track.iter().map(|t| t.tool.clone()).collect(),
         tools: with_track
@@ -752,7 +773,12 @@ pub fn draw_track<DB: DrawingBackend>(
         None,
     );
     let (xs, ys) = (padded(x0, x1), padded(y0, y1));
-    let mut chart = chart(&body, xs, ys, ("longitude (deg)", "latitude (deg)"), style)?;
+    let x_label = if x0 < -180.0 || x1 > 180.0 {
+        "longitude (deg, continued past ±180°: 181 is −179)"
+    } else {
+        "longitude (deg)"
+    };
+    let mut chart = chart(&body, xs, ys, (x_label, "latitude (deg)"), style)?;
     draw_pieces(
         &mut chart,
         &fig.ours.pieces,

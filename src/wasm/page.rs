@@ -292,7 +292,19 @@ impl CaseView {
         let scenario = super::simulation::scenario_from_js(&scenario, files, "fromScenario")?;
         let t0 = now_ms();
         let mut sim = Simulation::new(scenario).map_err(js_error)?;
-        sim.run().map_err(js_error)?;
+        // A run that cannot go on (below the atmosphere, a state no longer finite) is shown
+        // up to where it stopped, its stop saying why (`stopReason`); anything else throws.
+        let mut notices = Vec::new();
+        if let Err(e) = sim.run() {
+            let Some(stop) = sim.stop() else {
+                return Err(js_error(e));
+            };
+            notices.push(format!(
+                "The run could not go on past t = {} s and is shown up to there: {}",
+                crate::units::show(stop.time),
+                stop.message
+            ));
+        }
         Ok(Self {
             sim,
             spec: None,
@@ -300,7 +312,7 @@ impl CaseView {
             left_out: Vec::new(),
             report: None,
             deferred: Vec::new(),
-            notices: Vec::new(),
+            notices,
             run_ms: now_ms() - t0,
             verify_ms: 0.0,
         })
@@ -375,6 +387,12 @@ impl CaseView {
     #[wasm_bindgen(getter)]
     pub fn duration(&self) -> f64 {
         self.recorder().time().last().copied().unwrap_or(0.0)
+    }
+
+    /// The interval between recorded samples, s (the scenario's `output_step`).
+    #[wasm_bindgen(getter, js_name = outputStep)]
+    pub fn output_step(&self) -> f64 {
+        self.sim.scenario().output_step
     }
 
     /// Why the run ended before its duration (`null` when it ran to the end).

@@ -204,6 +204,10 @@ test("every defined case is drawn, with the verification the Node API computes",
       // The same verdict per channel as the Node API on NASA's original files.
       const report = verifyCase(id, caseFiles(dataDir(), id), caseModels(dataDir(), id));
       assert.deepEqual(rows, report.channels.map((c) => [c.name, String(c.pass)]), `case ${id}: rows`);
+      // The verdict can be read off the table: its distance and diameter + floor are shown
+      // with the digits that order them (case 11 has channels a few 1e-4 over).
+      const shownPairs = await page.$$eval("#summary-table tbody tr", (r) => r.map((x) => [...x.querySelectorAll("td")].slice(5, 7).map((td) => Number(td.textContent))));
+      shownPairs.forEach(([d, b], k) => assert.equal(d <= b, report.channels[k].pass, `case ${id}, ${report.channels[k].name}: ${d} against ${b}`));
       const passing = report.channels.filter((c) => c.pass).length;
       assert.match(text, new RegExp(`${report.status === "pass" ? "passes" : "FAILS"} on ${passing}/${channels.length} channels`));
     } else {
@@ -368,6 +372,18 @@ test("dragging zooms every time figure, the wheel zooms, and the reset shows the
   await page.waitForFunction((w) => { const v = (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null); return v && v[1] - v[0] < w[1] - w[0] - 1e-9; }, w);
   const z = await page.evaluate(() => (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null));
   assert.ok(z[0] > w[0] && z[1] < w[1], `wheel window ${z} inside ${w}`);
+  // However far the wheel zooms in, the window keeps four output steps (0.1 s each), so it
+  // always holds samples to draw; the readout of the old window is put away.
+  await page.mouse.move(m.x, m.y + 2);
+  await page.waitForFunction(() => !document.querySelector("#readout").hidden);
+  for (let k = 0; k < 40; k++) await page.mouse.wheel(0, -500);
+  await page.waitForFunction(() => { const v = JSON.parse(document.body.dataset.window ?? "null"); return v && v[1] - v[0] < 0.41; });
+  const narrowest = await page.evaluate(() => JSON.parse(document.body.dataset.window));
+  assert.ok(narrowest[1] - narrowest[0] >= 0.4 - 1e-9, `window ${narrowest}`);
+  assert.equal(await page.isHidden("#readout"), true);
+  // (An empty figure falls back to the axes −1 to 1; the altitude is near 10 000 ft.)
+  const zl = await page.evaluate((s) => JSON.parse(document.querySelector(s).dataset.layout), fig);
+  assert.ok(zl.y0 > 1000, `the altitude is drawn at the narrowest zoom: y from ${zl.y0} to ${zl.y1}`);
   await page.click("#zoom-reset");
   assert.equal(await page.evaluate(() => (document.body.dataset.window ? JSON.parse(document.body.dataset.window) : null)), null);
   const l = await page.evaluate((s) => JSON.parse(document.querySelector(s).dataset.layout), fig);
@@ -510,7 +526,7 @@ test("a link the page cannot follow says why, shows the case as defined and keep
     assert.equal(await page.evaluate(() => location.hash), hash, "the link is left as it was");
   }
   // Followed from a page already showing a case, an unknown case keeps that one.
-  await page.evaluate(() => { location.hash = "#case=7"; });
+  await page.evaluate(() => { location.hash = "#case=77"; });
   await page.waitForFunction(() => /Still showing case 01\.$/.test(document.querySelector("#message").textContent));
   assert.match(await page.textContent("#case-title"), /^Case 01: /);
   assert.deepEqual(errors, []);
@@ -601,6 +617,15 @@ test("on a phone the page fits its width, one figure per row, legends inside eac
     assert.equal(sticky, "sticky");
     await page.screenshot({ path: path.join(root, `artifacts/page-phone-case-${id}.png`), fullPage: true });
   }
+  // A tap on a figure shows its readout (a touch has no hover), and stays after the finger
+  // lifts; a touch elsewhere puts it away.
+  const fig = "figure[data-kind=values][data-channel=altitudeMsl_ft]";
+  await page.$eval(fig, (f) => f.scrollIntoView({ block: "center" }));
+  const p = await plotPoint(page, fig, 0.5);
+  await page.touchscreen.tap(p.x, p.y);
+  await page.waitForFunction(() => !document.querySelector("#readout").hidden && document.querySelector("#readout").dataset.figure === "values:altitudeMsl_ft");
+  await page.touchscreen.tap(5, 5);
+  await page.waitForFunction(() => document.querySelector("#readout").hidden);
   assert.deepEqual(errors, []);
   await page.close();
   const desktop = await open({ viewport: { width: 1400, height: 1000 } });
@@ -721,5 +746,51 @@ test("the table opened while a case loads completes it, and a rest part that doe
   assert.ok(fetched.some((u) => /\/data\/06\/Atmos_06_sim_04\.csv/.test(u)), "sim04's CSV was fetched");
   assert.equal(await page.isVisible("#notices"), false);
   assert.deepEqual(errors.filter((e) => !/404/.test(e)), []);
+  await page.close();
+});
+
+test("small things a first user meets: NASA's case names, no-data wording, trimmed angles, null JSON, a run that cannot go on", async () => {
+  const { page, errors } = await open({ viewport: { width: 1400, height: 1000 } });
+  // NASA's own names for the cases lead to them.
+  await page.goto(`${base}#case=13.1`);
+  assert.equal((await settled(page)).status, "ready");
+  assert.match(await page.textContent("#case-title"), /^Case 13p1:/);
+  // A case without data says nothing of a verification, and shows no empty tool list.
+  await page.selectOption("#case", "16");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 16:"));
+  await settled(page);
+  assert.doesNotMatch(await page.textContent("#timing"), /verification/);
+  assert.equal(await page.isVisible("#tool-toggles"), false);
+  // The trim varies case 11's pitch: the editor says what its field is.
+  await page.selectOption("#case", "11");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 11:"));
+  await settled(page);
+  await page.click("#edit-open");
+  assert.match(await page.$eval('[data-path="initial.attitude.pitch"]', (e) => e.closest("label").textContent), /the trim sets it; this is where it starts/);
+  assert.doesNotMatch(await page.$eval('[data-path="initial.attitude.roll"]', (e) => e.closest("label").textContent), /the trim sets it/);
+  // null is not a scenario.
+  await page.$eval("#json-details", (d) => { d.open = true; });
+  await page.fill("#scenario-json", "null");
+  await page.click("#editor-run");
+  await page.waitForFunction(() => !document.querySelector("#editor-error").hidden);
+  assert.match(await page.textContent("#editor-error"), /^scenario JSON: expected an object .*, got null$/);
+  await page.click("#editor-reset");
+  await settled(page);
+  // A run that cannot go on is shown up to where it stopped, and says why.
+  await page.selectOption("#case", "09");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 09:"));
+  await settled(page);
+  await page.click("#edit-open");
+  const scenario = JSON.parse(await page.inputValue("#scenario-json"));
+  scenario.initial.velocity_ned = ["0 ft/s", "0 ft/s", "1000 ft/s"];
+  scenario.stop = { ground: false };
+  await page.$eval("#json-details", (d) => { d.open = true; });
+  await page.fill("#scenario-json", JSON.stringify(scenario));
+  await page.click("#editor-run");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 09, edited:"));
+  await settled(page);
+  assert.match(await page.textContent("#notices"), /The run could not go on past t = [\d.]+ s and is shown up to there: below −5 km/);
+  for (const c of await canvasStats(page)) assert.ok(c.ink > 0.02, `${c.name} is drawn`);
+  assert.deepEqual(errors, []);
   await page.close();
 });
