@@ -62,6 +62,7 @@ let aloft = null; // the wasm module
 let index = { cases: {} }; // data/index.json: which NASA files the page has
 let haveIndex = false; // whether the page was built with NASA data at all
 let view = null; // the CaseView on screen
+let pushNext = false; // the next case shown is a new history entry (the user picked it)
 let shown = null; // what is on screen: { id, edited: scenario | null }
 let generation = 0; // bumps on every switch, so stale loads are dropped
 const hidden = new Set(); // tool numbers the user switched off
@@ -653,12 +654,18 @@ async function showNow(id, edited = null, complete = false) {
     drawAll();
     // "ready" only once the case is drawn.
     setStatus("ready", verdict);
-    history.replaceState(null, "", edited ? `#case=${id}&scenario=${encodeScenario(edited)}` : `#case=${id}`);
+    // A case the user picked, or an edit run, is a new entry in the history (Back returns to
+    // the one before); a link followed, or a case completed, replaces its own.
+    const hash = edited ? `#case=${id}&scenario=${encodeScenario(edited)}` : `#case=${id}`;
+    if (pushNext && hash !== location.hash) history.pushState(null, "", hash);
+    else history.replaceState(null, "", hash);
+    pushNext = false;
     // The table was opened while this case loaded its first part: complete it now.
     if (!edited && view.deferred().length && $("#table-details").open) return showNow(id, null, true);
     return true;
   } catch (e) {
     if (mine !== generation) return false;
+    pushNext = false;
     if (edited) throw e; // the editor shows it beside the field
     // Keep the case that is on screen, and say so.
     if (shown) select.value = shown.id;
@@ -1049,6 +1056,7 @@ $("#editor-form").addEventListener("submit", async (e) => {
   const id = shown?.id ?? select.value;
   const unmodified = sameScenario(draft, caseBase) && Object.keys(uploads).length === 0;
   $("#editor-run").disabled = true;
+  pushNext = true;
   try {
     if (unmodified) await show(id);
     else await show(id, clone(draft));
@@ -1122,6 +1130,7 @@ async function main() {
   select.addEventListener("change", () => {
     uploads = {};
     linkGeneration++; // a link still loading gives way to the case picked
+    pushNext = true;
     show(select.value);
   });
   window.addEventListener("hashchange", () => {

@@ -794,3 +794,21 @@ test("small things a first user meets: NASA's case names, no-data wording, trimm
   assert.deepEqual(errors, []);
   await page.close();
 });
+
+test("Back returns to the case shown before a case was picked or an edit was run", async () => {
+  const { page, errors } = await open({ viewport: { width: 1400, height: 1000 } });
+  await page.goto(`${base}#case=09`);
+  await settled(page);
+  await page.selectOption("#case", "11");
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 11:"));
+  await settled(page);
+  assert.equal(await page.evaluate(() => location.hash), "#case=11");
+  await page.goBack();
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 09:"));
+  assert.equal(await page.evaluate(() => location.hash), "#case=09");
+  assert.equal(await page.inputValue("#case"), "09");
+  await page.goForward();
+  await page.waitForFunction(() => document.querySelector("#case-title").textContent.startsWith("Case 11:"));
+  assert.deepEqual(errors, []);
+  await page.close();
+});
