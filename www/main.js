@@ -949,7 +949,20 @@ function renderModels() {
       renderModels();
       syncJson();
     });
-    li.append(name, " ", input);
+    const remove = document.createElement("button");
+    remove.type = "button";
+    remove.className = "model-remove";
+    remove.textContent = "Remove";
+    remove.title = "Take this model out of the vehicle";
+    remove.setAttribute("aria-label", `remove ${m.dml}`);
+    remove.addEventListener("click", () => {
+      draft.vehicle.models.splice(i, 1);
+      // An uploaded file no model names any more is forgotten.
+      if (typeof m.dml === "string" && !draft.vehicle.models.some((o) => o.dml === m.dml)) delete uploads[m.dml];
+      renderModels();
+      syncJson();
+    });
+    li.append(name, " ", input, " ", remove);
     list.append(li);
   }
 }

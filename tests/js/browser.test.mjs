@@ -680,6 +680,14 @@ test("the editor flies a vehicle given by numbers, and a DAVE-ML file the user u
   reference.run();
   assert.notEqual(pageCsv, reference.toCsv(), "the upload changed the flight");
   reference.free();
+  // A model, uploaded or not, can be taken out again.
+  await page.click("#edit-open");
+  await page.setInputFiles("#model-add", { name: "bad.dml", mimeType: "application/xml", buffer: Buffer.from("<root/>") });
+  await page.waitForFunction(() => document.querySelector("#scenario-json").value.includes("upload:bad.dml"));
+  await page.click('#model-list button[aria-label="remove upload:bad.dml"]');
+  assert.doesNotMatch(await page.inputValue("#scenario-json"), /upload:bad\.dml/);
+  assert.equal(await page.$$eval("#model-list li", (l) => l.length), Object.keys(models).length);
+  await page.click("#editor-cancel");
   assert.deepEqual(errors, []);
   await page.close();
 });
@@ -768,8 +776,11 @@ test("small things a first user meets: NASA's case names, no-data wording, trimm
   await page.click("#edit-open");
   assert.match(await page.$eval('[data-path="initial.attitude.pitch"]', (e) => e.closest("label").textContent), /the trim sets it; this is where it starts/);
   assert.doesNotMatch(await page.$eval('[data-path="initial.attitude.roll"]', (e) => e.closest("label").textContent), /the trim sets it/);
-  // null is not a scenario.
+  // null is not a scenario. (With the JSON open the buttons stay in view, at the foot of
+  // the dialog.)
   await page.$eval("#json-details", (d) => { d.open = true; });
+  const runBox = await page.$eval("#editor-run", (b) => { const r = b.getBoundingClientRect(); return { bottom: r.bottom, height: innerHeight }; });
+  assert.ok(runBox.bottom <= runBox.height, `Run is in view: ${runBox.bottom} of ${runBox.height} px`);
   await page.fill("#scenario-json", "null");
   await page.click("#editor-run");
   await page.waitForFunction(() => !document.querySelector("#editor-error").hidden);
