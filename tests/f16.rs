@@ -551,6 +551,22 @@ fn bind_reads_what_it_names_and_refuses_a_slip_of_a_flight_quantity_name() {
     })
     .unwrap();
     assert_eq!(held.input("alphaIn"), Some(2.0));
+    // A slip-like name the scenario gives a value is meant, and made a vehicle input.
+    let declared = example_with(|v| {
+        aero(v, serde_json::json!({ "alpha": "angleOfAtack" }));
+        v["vehicle"]["inputs"]["angleOfAtack"] = 2.0.into();
+        v.as_object_mut().unwrap().remove("trim");
+    })
+    .unwrap();
+    assert_eq!(declared.input("angleOfAtack"), Some(2.0));
+    // input: may not take a name that reads something else (its channel would hide it).
+    let e = example_with(|v| aero(v, serde_json::json!({ "alpha": "input:mach" })))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("bind: input alpha reads 'input:mach', but 'mach' is a flight quantity"),
+        "{e}"
+    );
     // An input the model does not have.
     let e = example_with(|v| aero(v, serde_json::json!({ "nope": "mach" })))
         .unwrap_err()

@@ -433,7 +433,7 @@ function hideReadout() {
 
 // A touch anywhere but on a figure puts a tap's readout away.
 document.addEventListener("pointerdown", (e) => {
-  if (e.pointerType !== "mouse" && !(e.target instanceof HTMLCanvasElement)) hideReadout();
+  if (e.pointerType === "touch" && !(e.target instanceof Element && e.target.closest('figure[data-kind]:not([data-kind="track"]) canvas'))) hideReadout();
 });
 
 /** Pointer readout, drag to zoom, wheel to zoom, double click to reset, on every time figure. */
@@ -483,17 +483,18 @@ function wireFigure(fig) {
       hideReadout();
       return;
     }
-    if (drag && e.pointerType !== "mouse") return;
+    if (drag && e.pointerType === "touch") return;
     readAt(e);
   });
   canvas.addEventListener("pointerleave", (e) => {
     // A finger leaves as it lifts: its readout stays until the next touch elsewhere.
-    if (drag || e.pointerType !== "mouse") return;
+    if (drag || e.pointerType === "touch") return;
     hideReadout();
     if (view) redraw({});
   });
   canvas.addEventListener("pointerdown", (e) => {
     const t = timeAt(fig, e);
+    if (t === null && e.pointerType === "touch") hideReadout(); // a touch beside the plot
     if (t === null || e.button !== 0) return;
     drag = { t, x: e.clientX };
     canvas.setPointerCapture(e.pointerId);
@@ -505,7 +506,7 @@ function wireFigure(fig) {
     if (start.moved || Math.abs(e.clientX - start.x) > 6) {
       const t = timeAt(fig, e, true);
       setWindow(Math.min(start.t, t), Math.max(start.t, t));
-    } else if (view && e.pointerType !== "mouse") {
+    } else if (view && e.pointerType === "touch") {
       // A tap: the readout there (a touch has no hover to show it).
       readAt(e);
     } else {
@@ -514,7 +515,9 @@ function wireFigure(fig) {
   };
   canvas.addEventListener("pointerup", end);
   canvas.addEventListener("pointercancel", () => {
+    // The browser took the gesture (a scroll): nothing it pointed at stays shown.
     drag = null;
+    hideReadout();
     redraw({});
   });
   canvas.addEventListener("wheel", (e) => {
@@ -589,6 +592,10 @@ async function completeView() {
 }
 
 async function showNow(id, edited = null, complete = false) {
+  // Whether this load is a new history entry; taken now, so a load that a newer one
+  // supersedes leaves nothing for the next.
+  const push = pushNext;
+  pushNext = false;
   const mine = ++generation;
   $("#message").hidden = true;
   document.body.dataset.deferred = "";
@@ -657,15 +664,13 @@ async function showNow(id, edited = null, complete = false) {
     // A case the user picked, or an edit run, is a new entry in the history (Back returns to
     // the one before); a link followed, or a case completed, replaces its own.
     const hash = edited ? `#case=${id}&scenario=${encodeScenario(edited)}` : `#case=${id}`;
-    if (pushNext && hash !== location.hash) history.pushState(null, "", hash);
+    if (push && hash !== location.hash) history.pushState(null, "", hash);
     else history.replaceState(null, "", hash);
-    pushNext = false;
     // The table was opened while this case loaded its first part: complete it now.
     if (!edited && view.deferred().length && $("#table-details").open) return showNow(id, null, true);
     return true;
   } catch (e) {
     if (mine !== generation) return false;
-    pushNext = false;
     if (edited) throw e; // the editor shows it beside the field
     // Keep the case that is on screen, and say so.
     if (shown) select.value = shown.id;

@@ -538,8 +538,25 @@ impl Vehicle {
                     .iter()
                     .find(|(t, _)| *t == v.id || *t == v.name)
                     .map(|(_, s)| s.as_str());
-                // `input:NAME` binds to the vehicle input NAME whatever else has that name.
+                // `input:NAME` binds to the vehicle input NAME (a name nothing else has: a
+                // vehicle input named as a flight quantity, an earlier model's output or a
+                // state would share its recorded channel, and hide it).
                 let forced = bound.and_then(|b| b.strip_prefix("input:"));
+                if let Some(name) = forced {
+                    let output = instances.iter().any(|inst| {
+                        inst.model
+                            .variables()
+                            .iter()
+                            .any(|o| o.is_output && same(&o.name, name))
+                    });
+                    if output || signal(name).is_some() || spec.states.iter().any(|s| same(&s.name, name)) {
+                        return Err(err(format!(
+                            "bind: input {} reads 'input:{name}', but '{name}' is a flight quantity, an earlier \
+                             model's output or a state: bind to '{name}' to read it, or name the vehicle input otherwise",
+                            v.id
+                        )));
+                    }
+                }
                 let wanted = forced.or(bound).unwrap_or(v.name.as_str());
                 let bad_unit =
                     |what: &str, e: String| err(format!("input {} ({}) read from {what}: {e}", v.id, v.name));
@@ -615,7 +632,10 @@ impl Vehicle {
                 // lands here by a name a letter or two from a flight quantity, an earlier
                 // model's output or a state is taken for a typo (a model default would
                 // otherwise fly it silently as a constant), unless it says `input:`.
-                if let (Some(b), None) = (bound, forced) {
+                // A name the scenario gives a value, or a vehicle input already made, is meant.
+                let declared = spec.inputs.iter().any(|(n, _)| same(n, wanted))
+                    || inputs.iter().any(|d| same(&d.name, wanted));
+                if let (Some(b), None, false) = (bound, forced, declared) {
                     let outputs = instances.iter().flat_map(|inst| {
                         inst.model
                             .variables()
