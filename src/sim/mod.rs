@@ -262,7 +262,7 @@ impl Simulation {
     /// and validation keeps that within rounding of its time).
     fn due_at_start(&self, at: f64) -> bool {
         match &self.stepper {
-            Stepper::Rk4 { h, .. } => (at / h).round() as u64 == 0,
+            Stepper::Rk4 { h, .. } => rk4_event_step(at, *h) == 0,
             Stepper::Dopri { .. } => at == 0.0,
         }
     }
@@ -449,6 +449,12 @@ impl Simulation {
         k + u64::from(self.output_grid.at(k) < t)
     }
 
+    /// The index of the first output time after `t`.
+    fn first_output_after(&self, t: f64) -> u64 {
+        let k = self.first_output_from(t);
+        k + u64::from(self.output_grid.at(k) == t)
+    }
+
     /// Record `spec` from now on: the history so far is dropped, and the current state is
     /// the first sample of the new one. A run the full recorder stopped
     /// ([`StopReason::RecorderFull`]) goes on: what stopped it is gone.
@@ -459,11 +465,7 @@ impl Simulation {
         if let RecordSpec::Channels(list) = spec {
             let all = Recorder::new(&self.model.vehicle);
             if let Some(bad) = list.iter().find(|c| all.channel(c).is_none()) {
-                return Err(Error::Simulation(format!(
-                    "recording: '{bad}' is not a channel of this simulation{} ({})",
-                    self.did_you_mean(bad),
-                    crate::channels::WHERE_LISTED
-                )));
+                return Err(self.not_a_channel("recording", bad));
             }
         }
         self.recorder = Recorder::with(&self.model.vehicle, spec);
@@ -478,8 +480,7 @@ impl Simulation {
         // The current state is recorded now, as the new history's first sample: the next
         // output is the first after it (at an output time, not that time again: Dormand–
         // Prince recorded it twice).
-        let first = self.first_output_from(self.t);
-        self.next_output = first + u64::from(self.output_grid.at(first) == self.t);
+        self.next_output = self.first_output_after(self.t);
         let o = self.model.outputs_with(self.t, &self.x, self.recorder.needs());
         self.recorder
             .push(&o, &self.model.vehicle)
@@ -687,9 +688,7 @@ impl Simulation {
             Stepper::Rk4 { .. } => self.step_rk4(),
             Stepper::Dopri { .. } => {
                 // To the next output time, on the decimal grid.
-                let k = self.first_output_from(self.t);
-                let k = k + u64::from(self.output_grid.at(k) <= self.t);
-                self.advance_dopri(self.output_grid.at(k))
+                self.advance_dopri(self.output_grid.at(self.first_output_after(self.t)))
             }
         }
     }
@@ -871,10 +870,15 @@ impl Simulation {
         Ok(())
     }
 
+    /// A stop's message as its error says it, with the public time.
+    fn at_now(&self, message: &str) -> String {
+        format!("{message} (at t = {} s)", self.t)
+    }
+
     /// Stop the run at the public time for `reason`; the error to return for a stop that is
     /// not the run's normal end.
     fn stop_now(&mut self, reason: StopReason, message: String) -> Error {
-        let text = format!("{message} (at t = {} s)", self.t);
+        let text = self.at_now(&message);
         self.stopped = Some(Stop {
             time: self.t,
             reason,
@@ -1196,7 +1200,7 @@ impl Simulation {
     fn stop_with_final_sample(&mut self, reason: StopReason, message: String) -> Result<()> {
         let recorded = self.record_final();
         let full = self.stopped.take().is_some();
-        let text = format!("{message} (at t = {} s)", self.t);
+        let text = self.at_now(&message);
         let e = self.stop_now(reason, message);
         if full {
             return Err(Error::Simulation(format!(
@@ -1255,7 +1259,7 @@ impl Simulation {
         self.steps += 1;
         self.t = t1;
         let steps = self.steps;
-        self.apply_events(|at| (at / h).round() as u64 <= steps)?;
+        self.apply_events(|at| rk4_event_step(at, h) <= steps)?;
         if self.stopped.is_some() {
             // An event made a stop condition hold; its final sample is recorded.
             return Ok(());
@@ -1530,6 +1534,12 @@ fn apply_state_event(states: &mut [f64], e: &crate::scenario::Event) {
     for &(k, amount) in &e.add_state {
         states[k] += amount;
     }
+}
+
+/// The RK4 step an event at `at` s is applied at, with steps of `h` s: the one its time
+/// rounds to (scenario validation keeps that within rounding of its time).
+pub(super) fn rk4_event_step(at: f64, h: f64) -> u64 {
+    (at / h).round() as u64
 }
 
 /// Set and change the inputs an event names; what is wrong when it cannot.

@@ -65,13 +65,9 @@ impl Simulation {
     pub fn set_observation(&mut self, channels: &[String]) -> Result<()> {
         let mut observed = Vec::new();
         for (i, name) in channels.iter().enumerate() {
-            let c = self.find_channel(name).ok_or_else(|| {
-                Error::Simulation(format!(
-                    "observation: '{name}' is not a channel of this simulation{} ({})",
-                    self.did_you_mean(name),
-                    crate::channels::WHERE_LISTED
-                ))
-            })?;
+            let c = self
+                .find_channel(name)
+                .ok_or_else(|| self.not_a_channel("observation", name))?;
             // Each once, so the list is never longer than the channels (nor its memory).
             if channels[..i].contains(name) {
                 return Err(Error::Simulation(format!(
@@ -90,6 +86,16 @@ impl Simulation {
     #[must_use]
     pub fn available_channels(&self) -> Vec<String> {
         Recorder::new(&self.model.vehicle).names().to_vec()
+    }
+
+    /// The error of `what` (a call's label) for `name`, which is not one of this simulation's
+    /// channels: what it may have been meant as, and where the channels are listed.
+    pub(crate) fn not_a_channel(&self, what: &str, name: &str) -> Error {
+        Error::Simulation(format!(
+            "{what}: '{name}' is not a channel of this simulation{} ({})",
+            self.did_you_mean(name),
+            crate::channels::WHERE_LISTED
+        ))
     }
 
     /// The channels `name` may have been meant as, for an error message (see

@@ -226,7 +226,7 @@ impl Simulation {
         let waiting = events.get(next_event).map(|e| e.at);
         let consistent = match &self.stepper {
             Stepper::Rk4 { h, .. } => {
-                let step = |at: f64| (at / h).round() as u64;
+                let step = |at: f64| super::rk4_event_step(at, *h);
                 // An event due at the current step is applied with it; one left waiting
                 // there is a run stopped because it could not be applied.
                 applied.is_none_or(|at| step(at) <= r.steps)
