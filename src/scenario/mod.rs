@@ -480,20 +480,9 @@ fn parse_record(v: Option<&Value>, vehicle: &Vehicle) -> Result<RecordSpec> {
 
 /// The index of vehicle input `name`, or an error at `path` listing the inputs.
 fn input_of(vehicle: &Vehicle, name: &str, path: &str) -> Result<usize> {
-    vehicle.input_index(name).ok_or_else(|| {
-        let names: Vec<&str> = vehicle.inputs().iter().map(|d| d.name.as_str()).collect();
-        Error::scenario(
-            path,
-            format!(
-                "the vehicle has no input '{name}' (its inputs: {})",
-                if names.is_empty() {
-                    "none".to_string()
-                } else {
-                    names.join(", ")
-                }
-            ),
-        )
-    })
+    vehicle
+        .input_index(name)
+        .ok_or_else(|| Error::scenario(path, vehicle.no_input(name)))
 }
 
 fn parse_trim(o: Obj, vehicle: &Vehicle) -> Result<TrimSpec> {

@@ -370,6 +370,19 @@ fn same(a: &str, b: &str) -> bool {
     a.eq_ignore_ascii_case(b)
 }
 
+/// The names of `inputs`, for a message: `a, b, c`, or `none`.
+fn input_list(inputs: &[InputDef]) -> String {
+    if inputs.is_empty() {
+        "none".into()
+    } else {
+        inputs
+            .iter()
+            .map(|d| d.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
+}
+
 /// The edit distance between `a` and `b` in ASCII letters of either case (insertions,
 /// deletions, substitutions and swaps of neighbours each count one).
 fn distance(a: &str, b: &str) -> usize {
@@ -542,14 +555,23 @@ impl Vehicle {
                 // vehicle input named as a flight quantity, an earlier model's output or a
                 // state would share its recorded channel, and hide it).
                 let forced = bound.and_then(|b| b.strip_prefix("input:"));
-                if let Some(name) = forced {
-                    let output = instances.iter().any(|inst| {
+                // What a model input may read other than a vehicle input, by name.
+                let readable = || {
+                    let outputs = instances.iter().flat_map(|inst| {
                         inst.model
                             .variables()
                             .iter()
-                            .any(|o| o.is_output && same(&o.name, name))
+                            .filter(|o| o.is_output)
+                            .map(|o| o.name.as_str())
                     });
-                    if output || signal(name).is_some() || spec.states.iter().any(|s| same(&s.name, name)) {
+                    SIGNALS
+                        .iter()
+                        .map(|s| s.name)
+                        .chain(outputs)
+                        .chain(spec.states.iter().map(|s| s.name.as_str()))
+                };
+                if let Some(name) = forced {
+                    if readable().any(|c| same(c, name)) {
                         return Err(err(format!(
                             "bind: input {} reads 'input:{name}', but '{name}' is a flight quantity, an earlier \
                              model's output or a state: bind to '{name}' to read it, or name the vehicle input otherwise",
@@ -560,18 +582,15 @@ impl Vehicle {
                 let wanted = forced.or(bound).unwrap_or(v.name.as_str());
                 let bad_unit =
                     |what: &str, e: String| err(format!("input {} ({}) read from {what}: {e}", v.id, v.name));
-                // 1. The output of an earlier model (the nearest one before).
-                let producer = if forced.is_some() {
-                    None
-                } else {
-                    instances.iter().enumerate().rev().find_map(|(m, inst)| {
-                        inst.model
-                            .variables()
-                            .iter()
-                            .position(|o| o.is_output && same(&o.name, wanted))
-                            .map(|o| (m, o))
-                    })
-                };
+                // 1. The output of an earlier model (the nearest one before). (A forced name
+                // is none of 1 to 3, but for the varID fallback of 3.)
+                let producer = instances.iter().enumerate().rev().find_map(|(m, inst)| {
+                    inst.model
+                        .variables()
+                        .iter()
+                        .position(|o| o.is_output && same(&o.name, wanted))
+                        .map(|o| (m, o))
+                });
                 if let Some((m, o)) = producer {
                     let out = &instances[m].model.variables()[o];
                     let scale = conversion(&out.units, &v.units)
@@ -585,11 +604,7 @@ impl Vehicle {
                     continue;
                 }
                 // 2. A vehicle state.
-                if let Some(s) = spec
-                    .states
-                    .iter()
-                    .position(|s| forced.is_none() && same(&s.name, wanted))
-                {
+                if let Some(s) = spec.states.iter().position(|s| same(&s.name, wanted)) {
                     let unit = v
                         .unit()
                         .map_err(|e| bad_unit(&format!("the state {}", spec.states[s].name), e))?;
@@ -612,10 +627,13 @@ impl Vehicle {
                     continue;
                 }
                 // 3. A flight quantity (by name, then by varID).
-                if let Some((s, sig)) = signal(wanted)
-                    .or_else(|| if wanted == v.name { signal(&v.id) } else { None })
-                    .filter(|_| forced.is_none())
-                {
+                if let Some((s, sig)) = signal(wanted).or_else(|| {
+                    if forced.is_none() && wanted == v.name {
+                        signal(&v.id)
+                    } else {
+                        None
+                    }
+                }) {
                     let unit = unit_as(model, k, sig.dim, &format!("the flight quantity {}", sig.name))
                         .map_err(|e| err(e.to_string()))?;
                     needs_attitude |= sig.needs_attitude;
@@ -636,19 +654,7 @@ impl Vehicle {
                 let declared = spec.inputs.iter().any(|(n, _)| same(n, wanted))
                     || inputs.iter().any(|d| same(&d.name, wanted));
                 if let (Some(b), None, false) = (bound, forced, declared) {
-                    let outputs = instances.iter().flat_map(|inst| {
-                        inst.model
-                            .variables()
-                            .iter()
-                            .filter(|o| o.is_output)
-                            .map(|o| o.name.as_str())
-                    });
-                    let known = SIGNALS
-                        .iter()
-                        .map(|s| s.name)
-                        .chain(outputs)
-                        .chain(spec.states.iter().map(|s| s.name.as_str()));
-                    if let Some(meant) = known.filter(|c| near(c, b)).min_by_key(|c| distance(c, b)) {
+                    if let Some(meant) = readable().filter(|c| near(c, b)).min_by_key(|c| distance(c, b)) {
                         return Err(err(format!(
                             "bind: input {} reads '{b}', which is not a flight quantity, an earlier model's output or a \
                              state; did you mean '{meant}'? (\"input:{b}\" makes it a vehicle input of that name)",
@@ -745,7 +751,6 @@ impl Vehicle {
         for (name, value) in &spec.inputs {
             let here = format!("{path}.inputs.{name}");
             let Some(n) = inputs.iter().position(|d| d.name == *name) else {
-                let listed: Vec<&str> = inputs.iter().map(|d| d.name.as_str()).collect();
                 let hint = if signal(name).is_some() {
                     format!("'{name}' is a flight quantity the simulation computes, not an input")
                 } else {
@@ -753,14 +758,7 @@ impl Vehicle {
                 };
                 return Err(Error::scenario(
                     here,
-                    format!(
-                        "{hint} (the vehicle's inputs: {})",
-                        if listed.is_empty() {
-                            "none".into()
-                        } else {
-                            listed.join(", ")
-                        }
-                    ),
+                    format!("{hint} (the vehicle's inputs: {})", input_list(&inputs)),
                 ));
             };
             if set[n] {
@@ -1277,14 +1275,9 @@ impl Vehicle {
     /// The message for an input `name` this vehicle does not have, listing the ones it has.
     #[must_use]
     pub fn no_input(&self, name: &str) -> String {
-        let names: Vec<&str> = self.inputs.iter().map(|d| d.name.as_str()).collect();
         format!(
             "the vehicle has no input '{name}' (its inputs: {})",
-            if names.is_empty() {
-                "none".into()
-            } else {
-                names.join(", ")
-            }
+            input_list(&self.inputs)
         )
     }
 
