@@ -339,6 +339,12 @@ fn is_metadata(n: Node) -> bool {
     )
 }
 
+/// Elements whose content aloft does not read (metadata and the file header): free text
+/// and foreign markup there are no one's concern.
+fn is_unread(n: Node) -> bool {
+    is_metadata(n) || name(n) == "fileHeader"
+}
+
 impl Model {
     /// Read and compile a DAVE-ML model. `source` labels it in error messages (its file name).
     ///
@@ -1192,7 +1198,7 @@ fn check_namespaces(ctx: &Ctx, root: Node) -> Result<()> {
             };
             return Err(ctx.err(n, format!("element <{}> is in the namespace {whose}", name(n))));
         }
-        if is_metadata(n) || name(n) == "fileHeader" {
+        if is_unread(n) {
             continue;
         }
         let in_math = in_math || name(n) == "math";
@@ -1233,9 +1239,8 @@ fn check_stray_text(ctx: &Ctx, root: Node) -> Result<()> {
         let Some(parent) = t.parent_element() else {
             continue;
         };
-        let free = TEXT_ELEMENTS.contains(&name(parent))
-            || t.ancestors()
-                .any(|a| a.is_element() && (is_metadata(a) || name(a) == "fileHeader"));
+        let free =
+            TEXT_ELEMENTS.contains(&name(parent)) || t.ancestors().any(|a| a.is_element() && is_unread(a));
         if !free {
             // Whitespace runs (line breaks among them) shown as one space.
             let words: Vec<&str> = text.split_whitespace().collect();

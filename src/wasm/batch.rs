@@ -4,7 +4,7 @@
 use js_sys::{Float64Array, Uint8Array};
 use wasm_bindgen::prelude::*;
 
-use super::convert::{float64_array, number_arg, string_list, to_js, to_json, uint8_array, vec3_arg};
+use super::convert::{float64_array, number_arg, string_list, to_js, uint8_array, vec3_arg};
 use super::drive::stop_view;
 use super::js_error;
 use super::simulation::{case_from_js, scenario_from_js};
@@ -185,8 +185,7 @@ impl JsBatch {
         #[wasm_bindgen(unchecked_param_type = "InitialSpec")] initial: JsValue,
     ) -> Result<(), JsError> {
         let i = self.index(i, "resetTo: i")?;
-        let value = to_json(&initial, "initial").map_err(js_error)?;
-        let ic = crate::scenario::initial_conditions(&value).map_err(js_error)?;
+        let ic = super::drive::initial_arg(&initial)?;
         self.inner.sim_mut(i).reset_to(ic).map_err(js_error)
     }
 

@@ -156,9 +156,7 @@ impl JsSimulation {
         &mut self,
         #[wasm_bindgen(unchecked_param_type = "InitialSpec")] initial: JsValue,
     ) -> Result<(), JsError> {
-        let value = to_json(&initial, "initial").map_err(js_error)?;
-        let ic = crate::scenario::initial_conditions(&value).map_err(js_error)?;
-        self.inner.reset_to(ic).map_err(js_error)
+        self.inner.reset_to(initial_arg(&initial)?).map_err(js_error)
     }
 
     /// The whole state of the run as bytes, for `restore` (here or in another simulation of
@@ -215,4 +213,10 @@ fn record_spec(v: &JsValue) -> Result<RecordSpec, JsError> {
         })
         .ok_or_else(|| JsError::new("setRecording: expected \"all\", \"off\" or { channels: [names] }"))?;
     Ok(RecordSpec::Channels(channels))
+}
+
+/// Initial conditions given from JS (the `initial` section of a scenario), for `resetTo`.
+pub(super) fn initial_arg(initial: &JsValue) -> Result<crate::dynamics::InitialConditions, JsError> {
+    let value = to_json(initial, "initial").map_err(js_error)?;
+    crate::scenario::initial_conditions(&value).map_err(js_error)
 }
