@@ -23,11 +23,13 @@ function showNotice(message) {
   box.hidden = false;
 }
 
-function fmt(x) {
+/** A figure of the table: `digits` significant digits (four unless asked), in exponent form
+ *  outside [1e-3, 1e5). */
+function fmt(x, digits = 4) {
   if (x === null || x === undefined || !Number.isFinite(x)) return "–";
   if (x === 0) return "0";
   const a = Math.abs(x);
-  return a >= 1e-3 && a < 1e5 ? x.toPrecision(4) : x.toExponential(3);
+  return a >= 1e-3 && a < 1e5 ? x.toPrecision(digits) : x.toExponential(digits - 1);
 }
 
 /** Whether `v` is a plain JSON object (not null, not an array). */
@@ -40,11 +42,7 @@ function isObject(v) {
 function fmtPair(a, b) {
   if (![a, b].every(Number.isFinite) || a === b) return [fmt(a), fmt(b)];
   for (let digits = 4; digits <= 17; digits++) {
-    const show = (x) => {
-      const m = Math.abs(x);
-      return x === 0 ? "0" : m >= 1e-3 && m < 1e5 ? x.toPrecision(digits) : x.toExponential(digits - 1);
-    };
-    const [sa, sb] = [show(a), show(b)];
+    const [sa, sb] = [fmt(a, digits), fmt(b, digits)];
     if (sa !== sb) return [sa, sb];
   }
   return [fmt(a), fmt(b)];
@@ -803,7 +801,7 @@ function setPath(obj, path, value) {
 function deletePath(obj, path) {
   const ks = tokens(path);
   const parent = getPath(obj, ks.slice(0, -1).reduce((p, k) => (typeof k === "number" ? `${p}[${k}]` : p ? `${p}.${k}` : k), ""));
-  if (parent && typeof parent === "object" && !Array.isArray(parent)) delete parent[ks.at(-1)];
+  if (isObject(parent)) delete parent[ks.at(-1)];
 }
 
 /** A typed value: a plain number is a number (SI), anything else the quantity text. */
