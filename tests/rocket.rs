@@ -346,29 +346,31 @@ struct Recording {
     get: Channels,
 }
 
-fn aloft_recording(edit: impl Fn(&mut Value)) -> Recording {
-    let mut sim = case17(edit);
-    sim.run().unwrap();
-    let time = channel(&sim, "time");
-    let channels: Vec<(String, Vec<f64>)> = [
-        "eulerAngle_deg_Yaw",
-        "eulerAngle_deg_Pitch",
-        "eulerAngle_deg_Roll",
-        "feVelocity_ft_s_X",
-        "feVelocity_ft_s_Y",
-        "feVelocity_ft_s_Z",
-        "dynamicPressure_lbf_ft2",
-        "aero_bodyForce_lbf_X",
-        "aero_bodyForce_lbf_Z",
-        "aero_bodyMoment_ftlbf_M",
-        "bodyAngularRateWrtEi_deg_s_Pitch",
-        "altitudeMsl_ft",
-    ]
-    .iter()
-    .map(|n| (n.to_string(), channel(&sim, n)))
-    .collect();
+/// The channels the recomputations below read.
+const RECOMPUTED_FROM: [&str; 14] = [
+    "eulerAngle_deg_Yaw",
+    "eulerAngle_deg_Pitch",
+    "eulerAngle_deg_Roll",
+    "feVelocity_ft_s_X",
+    "feVelocity_ft_s_Y",
+    "feVelocity_ft_s_Z",
+    "latitude_deg",
+    "dynamicPressure_lbf_ft2",
+    "aero_bodyForce_lbf_X",
+    "aero_bodyForce_lbf_Z",
+    "aero_bodyMoment_ftlbf_M",
+    "bodyAngularRateWrtEi_deg_s_Pitch",
+    "altitudeMsl_ft",
+    "thrust_bodyMoment_ftlbf_M",
+];
+
+fn recording_of(sim: &Simulation) -> Recording {
+    let channels: Vec<(String, Vec<f64>)> = RECOMPUTED_FROM
+        .iter()
+        .map(|n| (n.to_string(), channel(sim, n)))
+        .collect();
     Recording {
-        time,
+        time: channel(sim, "time"),
         get: Box::new(move |n| {
             channels
                 .iter()
@@ -378,6 +380,12 @@ fn aloft_recording(edit: impl Fn(&mut Value)) -> Recording {
                 .clone()
         }),
     }
+}
+
+fn aloft_recording(edit: impl Fn(&mut Value)) -> Recording {
+    let mut sim = case17(edit);
+    sim.run().unwrap();
+    recording_of(&sim)
 }
 
 fn sim06_recording() -> Recording {
@@ -393,10 +401,35 @@ fn sim06_recording() -> Recording {
 }
 
 const FT: f64 = 0.3048;
-/// twostage_aero.dml: S = 7 m², c̄ = 3 m; Cm(α) through (−20°, 0.6), (0, 0), (20°, −0.6),
-/// clamped.
-const S_FT2: f64 = 7.0 / (FT * FT);
+const LBF: f64 = 4.448_221_615_260_5;
+/// twostage_aero.dml's reference area, 7 m², and chord, 3 m.
+const S_M2: f64 = 7.0;
 const CBAR_FT: f64 = 3.0 / FT;
+/// The area of the package README's "3 m diameter" boosters, π (1.5 m)², which sim06 flies.
+const SIM06_S_M2: f64 = std::f64::consts::PI * 1.5 * 1.5;
+/// WGS-84's rotation rate (rad/s).
+const OMEGA_E: f64 = 7.292_115e-5;
+
+/// twostage_aero.dml's tables, interpolated linearly and clamped: CL(α) and CD(|α|) over
+/// −10…10° (β = 0 in case 17), Cm(α) through (−20°, 0.6), (0, 0), (20°, −0.6).
+fn table(x: f64, values: [f64; 11]) -> f64 {
+    let x = x.clamp(-10.0, 10.0);
+    let k = (((x + 10.0) / 2.0).floor() as usize).min(9);
+    let f = (x + 10.0) / 2.0 - k as f64;
+    values[k] + f * (values[k + 1] - values[k])
+}
+fn cl_of_alpha(alpha_deg: f64) -> f64 {
+    table(
+        alpha_deg,
+        [-1.6, -1.0, -0.73, -0.49, -0.24, 0.0, 0.24, 0.49, 0.73, 1.0, 1.6],
+    )
+}
+fn cd_of_alpha(alpha_deg: f64) -> f64 {
+    table(
+        alpha_deg.abs(),
+        [0.48, 0.38, 0.31, 0.25, 0.23, 0.21, 0.23, 0.25, 0.31, 0.38, 0.48],
+    )
+}
 fn cm_of_alpha(alpha_deg: f64) -> f64 {
     (-0.6 * alpha_deg / 20.0).clamp(-0.6, 0.6)
 }
@@ -414,180 +447,219 @@ fn cm_forward_of_mrc(t: f64) -> f64 {
     }
 }
 
-/// The pitching moment about the CM (ft·lbf) that NASA's files give at a recording's own
-/// reported state: α from its attitude and Earth-relative velocity (no wind in case 17), its
-/// dynamic pressure, and its aerodynamic normal force carried from the MRC to the CM.
-fn moment_the_files_give(r: &Recording) -> Vec<f64> {
-    let (yaw, pitch, roll) = (
+/// What each recorded sample of a recording's own state gives, recomputed from NASA's files.
+struct Recomputed {
+    /// α (deg), from the attitude and the Earth-relative velocity (no wind in case 17).
+    alpha: Vec<f64>,
+    /// The pitch rate relative to the air, which turns with the Earth (rad/s).
+    q_air: Vec<f64>,
+}
+
+fn recompute(r: &Recording) -> Recomputed {
+    let (yaw, pitch, roll, lat) = (
         (r.get)("eulerAngle_deg_Yaw"),
         (r.get)("eulerAngle_deg_Pitch"),
         (r.get)("eulerAngle_deg_Roll"),
+        (r.get)("latitude_deg"),
     );
     let v = ["X", "Y", "Z"].map(|c| (r.get)(&format!("feVelocity_ft_s_{c}")));
+    let q = (r.get)("bodyAngularRateWrtEi_deg_s_Pitch");
+    let mut out = Recomputed {
+        alpha: Vec::new(),
+        q_air: Vec::new(),
+    };
+    for i in 0..r.time.len() {
+        let (ps, th, ph) = (yaw[i].to_radians(), pitch[i].to_radians(), roll[i].to_radians());
+        // NED to body, yaw–pitch–roll: the rows of body x, y and z.
+        let x = [th.cos() * ps.cos(), th.cos() * ps.sin(), -th.sin()];
+        let y = [
+            ph.sin() * th.sin() * ps.cos() - ph.cos() * ps.sin(),
+            ph.sin() * th.sin() * ps.sin() + ph.cos() * ps.cos(),
+            ph.sin() * th.cos(),
+        ];
+        let z = [
+            ph.cos() * th.sin() * ps.cos() + ph.sin() * ps.sin(),
+            ph.cos() * th.sin() * ps.sin() - ph.sin() * ps.cos(),
+            ph.cos() * th.cos(),
+        ];
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let vel = [v[0][i], v[1][i], v[2][i]];
+        out.alpha.push(dot(z, vel).atan2(dot(x, vel)).to_degrees());
+        let la = lat[i].to_radians();
+        let earth = [OMEGA_E * la.cos(), 0.0, -OMEGA_E * la.sin()];
+        out.q_air.push(q[i].to_radians() - dot(y, earth));
+    }
+    out
+}
+
+/// The aerodynamic forces along body x and z (lbf) that the files give at a recording's own
+/// state and dynamic pressure, with reference area `area_m2`.
+fn forces_the_files_give(r: &Recording, c: &Recomputed, area_m2: f64) -> Vec<(f64, f64)> {
+    let qbar = (r.get)("dynamicPressure_lbf_ft2");
+    (0..r.time.len())
+        .map(|i| {
+            let a = c.alpha[i];
+            let (lift, drag) = (cl_of_alpha(a), cd_of_alpha(a));
+            let qs = qbar[i] * area_m2 / (FT * FT);
+            let (s, co) = a.to_radians().sin_cos();
+            (qs * (lift * s - drag * co), qs * (-lift * co - drag * s))
+        })
+        .collect()
+}
+
+/// The pitching moment about the CM (N·m) that the files give at a recording's own reported
+/// state: Cm(α) q̄ S c̄ about the MRC, with reference area `area_m2`, plus the recording's own
+/// normal force carried from the MRC to the CM of the instant.
+fn moment_the_files_give(r: &Recording, c: &Recomputed, area_m2: f64) -> Vec<f64> {
     let (qbar, fz) = (
         (r.get)("dynamicPressure_lbf_ft2"),
         (r.get)("aero_bodyForce_lbf_Z"),
     );
     (0..r.time.len())
         .map(|i| {
-            let (ps, th, ph) = (yaw[i].to_radians(), pitch[i].to_radians(), roll[i].to_radians());
-            let (vn, ve, vd) = (v[0][i], v[1][i], v[2][i]);
-            // NED to body, yaw–pitch–roll.
-            let u = th.cos() * ps.cos() * vn + th.cos() * ps.sin() * ve - th.sin() * vd;
-            let w = (ph.cos() * th.sin() * ps.cos() + ph.sin() * ps.sin()) * vn
-                + (ph.cos() * th.sin() * ps.sin() - ph.sin() * ps.cos()) * ve
-                + ph.cos() * th.cos() * vd;
-            let alpha = w.atan2(u).to_degrees();
-            qbar[i] * S_FT2 * CBAR_FT * cm_of_alpha(alpha) + cm_forward_of_mrc(r.time[i]) / FT * fz[i]
+            let about_mrc = qbar[i] * area_m2 / (FT * FT) * CBAR_FT * cm_of_alpha(c.alpha[i]);
+            (about_mrc + cm_forward_of_mrc(r.time[i]) / FT * fz[i]) * FT * LBF
         })
         .collect()
 }
 
-#[test]
-fn recomputed_from_its_own_state_the_files_give_aloft_s_pitching_moment_but_not_sim06_s() {
-    // The measurement behind README's account of case 17 (docs/verification.md): the files'
-    // pitching moment, recomputed at each recording's own reported state, against the moment
-    // that recording reports, over stage 1's first 5 s (the rocket in dense air, before the
-    // weathercock oscillation's first zero of the moment).
-    let window = |r: &Recording| -> Vec<usize> {
-        (0..r.time.len())
-            .filter(|&i| (1.0..=5.0).contains(&r.time[i]))
-            .collect()
+/// Half the rate (kg·m²/s) at which a burning stage's pitch inertia falls: its change over the
+/// stage's propellant (twostage_inertia.dml, CASES.md section 4) times the mass flow
+/// T/(Isp g0), with standard gravity g0 = 9.80665 m/s².
+fn half_inertia_rate(stage: u8) -> f64 {
+    let (full, empty, propellant, thrust, isp) = if stage == 1 {
+        (33_501_637.473_461, 10_886_636.572_139, 180_000.0, 17e6, 360.0)
+    } else {
+        (941_063.762_626, 212_384.868_421, 80_000.0, 5e6, 390.0)
     };
-    for (who, r) in [
-        ("aloft (README's start)", aloft_recording(|_| {})),
-        ("aloft (sim06's start)", aloft_recording(sim06_start)),
+    (full - empty) / propellant * thrust / (isp * 9.806_65) / 2.0
+}
+
+/// The samples of a recording whose time lies in `range`.
+fn during(r: &Recording, range: std::ops::Range<f64>) -> Vec<usize> {
+    (0..r.time.len())
+        .filter(|&i| range.contains(&r.time[i]))
+        .collect()
+}
+
+/// The recomputations from 17-digit prints of the state agree with what aloft reports to this
+/// (measured: 3e-9 of the forces; the same recomputation of sim06 is held to it).
+const RECOMPUTED: f64 = 1e-7;
+
+#[test]
+fn sim06_s_aerodynamic_forces_are_the_files_with_the_area_of_a_3_m_circle_not_7_m2() {
+    // The first of sim06's two departures from the files (docs/verification.md, case 17): its
+    // forces are those the files give at its own state, α and q̄, with the reference area
+    // π (1.5 m)² of the README's 3 m diameter, not twostage_aero.dml's 7 m². aloft's are the
+    // files' with 7 m².
+    for (who, r, area) in [
+        ("aloft", aloft_recording(|_| {}), S_M2),
+        ("sim06", sim06_recording(), SIM06_S_M2),
     ] {
-        let files = moment_the_files_give(&r);
-        let reported = (r.get)("aero_bodyMoment_ftlbf_M");
-        for i in window(&r) {
-            let rel = (reported[i] - files[i]).abs() / files[i].abs();
-            // The recomputation re-derives α from Euler angles and NED velocity printed to
-            // 17 digits, and the CM from the closed-form burn: agreement to 1e-6 checks it.
-            assert!(
-                rel < 1e-6,
-                "{who} at {} s: reported {} ft·lbf, the files give {}",
-                r.time[i],
-                reported[i],
-                files[i]
-            );
+        let files = forces_the_files_give(&r, &recompute(&r), area);
+        let (fx, fz) = ((r.get)("aero_bodyForce_lbf_X"), (r.get)("aero_bodyForce_lbf_Z"));
+        let mut compared = 0;
+        for i in 0..r.time.len() {
+            // Forces printed to 17 digits and above 1e-3 lbf (in the air, to 90 s).
+            if files[i].0.abs().min(files[i].1.abs()) < 1e-3 {
+                continue;
+            }
+            compared += 1;
+            for (axis, reported, given) in [("x", fx[i], files[i].0), ("z", fz[i], files[i].1)] {
+                assert!(
+                    (reported / given - 1.0).abs() < RECOMPUTED,
+                    "{who} at {} s: F{axis} {reported} lbf, the files with {area} m² give {given}",
+                    r.time[i]
+                );
+            }
         }
+        assert!(compared > 800, "{who}: {compared} samples in the air");
     }
-    let s = sim06_recording();
-    let files = moment_the_files_give(&s);
-    let reported = (s.get)("aero_bodyMoment_ftlbf_M");
-    let excess: Vec<f64> = window(&s)
-        .into_iter()
-        .map(|i| reported[i] / files[i] - 1.0)
-        .collect();
-    let (lo, hi) = excess
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
-            (a.min(x), b.max(x))
-        });
-    // README and docs/verification.md: sim06's moment is 1.0 % to 2.0 % stronger than the
-    // files give at its own state over 1-5 s.
-    assert!(
-        lo > 0.0095 && hi < 0.0200,
-        "sim06's moment over the files' is +{lo:.4} to +{hi:.4}"
-    );
 }
 
 #[test]
-fn after_staging_sim06_flies_a_pitching_moment_no_file_defines_and_aloft_does_not() {
-    // Above 140 km the air gives stage 2 at most q̄·S·c̄·|Cm|max plus its tiny aerodynamic
-    // force carried over the CM's offset from the MRC. sim06 reports a moment far beyond that
-    // bound, and its pitch rate follows it (q̇ = M/Iyy with the inertia model's Iyy): the
-    // rate aloft keeps constant above the air grows in sim06.
-    let bound = |r: &Recording| -> Vec<f64> {
-        let (qbar, fx, fz) = (
-            (r.get)("dynamicPressure_lbf_ft2"),
-            (r.get)("aero_bodyForce_lbf_X"),
-            (r.get)("aero_bodyForce_lbf_Z"),
-        );
-        (0..r.time.len())
-            .map(|i| {
-                qbar[i] * S_FT2 * CBAR_FT * 0.6 + fx[i].hypot(fz[i]) * cm_forward_of_mrc(r.time[i]).abs() / FT
-            })
-            .collect()
-    };
-    let after = |r: &Recording| -> Vec<usize> {
-        (0..r.time.len())
-            .filter(|&i| r.time[i] > staging() + 0.05)
-            .collect()
-    };
+fn sim06_s_pitching_moment_adds_half_the_inertia_rate_of_the_burning_stage_times_the_pitch_rate() {
+    // sim06's second departure: beside the files' moment (with its area, π (1.5 m)²), it flies
+    // k q_air, with k half the rate at which the burning stage's pitch inertia falls and q_air
+    // the pitch rate relative to the air. Stage 1's term ends at its burnout; stage 2's starts
+    // at staging and goes on after its burnout. The term feeds the rotation (it has the rate's
+    // sign), and no file defines it: aloft's moment is the files' alone.
     let a = aloft_recording(|_| {});
-    let (ab, am) = (bound(&a), (a.get)("aero_bodyMoment_ftlbf_M"));
+    let files = moment_the_files_give(&a, &recompute(&a), S_M2);
+    let reported = (a.get)("aero_bodyMoment_ftlbf_M");
     for i in 0..a.time.len() {
+        let m = reported[i] * FT * LBF;
         assert!(
-            am[i].abs() <= ab[i] * (1.0 + 1e-9) + 1e-12,
-            "aloft at {} s: {} ft·lbf over its bound {}",
+            (m - files[i]).abs() <= RECOMPUTED * m.abs() + 1e-9,
+            "aloft at {} s: {m} N·m, the files give {}",
             a.time[i],
-            am[i],
-            ab[i]
+            files[i]
         );
     }
+
     let s = sim06_recording();
-    let (sb, sm, q) = (
-        bound(&s),
-        (s.get)("aero_bodyMoment_ftlbf_M"),
-        (s.get)("bodyAngularRateWrtEi_deg_s_Pitch"),
-    );
-    let idx = after(&s);
-    assert!(idx.len() > 600, "sim06 records stage 2 and the coast");
-    for &i in &idx {
+    let c = recompute(&s);
+    let files = moment_the_files_give(&s, &c, SIM06_S_M2);
+    let reported: Vec<f64> = (s.get)("aero_bodyMoment_ftlbf_M")
+        .iter()
+        .map(|m| m * FT * LBF)
+        .collect();
+    let beyond = |i: usize| reported[i] - files[i];
+    // Stage 1's coast: the files' moment (with sim06's area), nothing else.
+    let coast = during(&s, burnout1() + 0.05..staging() - 0.05);
+    assert!(coast.len() > 960);
+    for &i in &coast {
         assert!(
-            sm[i].abs() > 100.0 * sb[i],
-            "sim06 at {} s: {} ft·lbf, the files allow {}",
+            beyond(i).abs() <= RECOMPUTED * reported[i].abs() + 1e-9,
+            "sim06 at {} s, coasting: {} N·m beyond the files' {}",
             s.time[i],
-            sm[i],
-            sb[i]
+            beyond(i),
+            files[i]
         );
     }
-    // Its rate follows that moment: central differences of q against M/Iyy (the inertia
-    // model's Iyy, slug·ft²), within 1 % (the differences' truncation error over 0.1 s is
-    // below 1e-5 of q̇ here).
-    let iyy = |t: f64| {
-        let f2 = (1.0 - (t - staging()) / (burnout2() - staging())).max(0.0);
-        (212_384.868_421 + f2 * (941_063.762_626 - 212_384.868_421)) / (14.593_902_937 * FT * FT)
-    };
-    for w in idx.windows(3).step_by(10) {
-        let (i0, i, i1) = (w[0], w[1], w[2]);
-        if (s.time[i0]..=s.time[i1]).contains(&burnout2()) {
-            continue;
-        }
-        let qdot = (q[i1] - q[i0]).to_radians() / (s.time[i1] - s.time[i0]);
-        let from_moment = sm[i] / iyy(s.time[i]);
+    // Stage 2, burning and coasting: k₂ q_air, to the recomputation's precision (the moment
+    // above the air is all this term: the files give under 1e-3 of it).
+    let k2 = half_inertia_rate(2);
+    let stage2 = during(&s, staging() + 0.05..f64::INFINITY);
+    assert!(stage2.len() > 650);
+    for &i in &stage2 {
+        let term = k2 * c.q_air[i];
         assert!(
-            (qdot / from_moment - 1.0).abs() < 0.01,
-            "sim06 at {} s: q̇ {qdot:e} rad/s², M/Iyy {from_moment:e}",
-            s.time[i]
+            (beyond(i) / term - 1.0).abs() < RECOMPUTED,
+            "sim06 at {} s: {} N·m beyond the files, k₂ q_air = {term}",
+            s.time[i],
+            beyond(i)
         );
     }
-    let q_aloft = (a.get)("bodyAngularRateWrtEi_deg_s_Pitch");
-    let (first, last) = (after(&a)[0], a.time.len() - 1);
+    // Stage 1's burn: the coefficient of q_air in what lies beyond the files, by least
+    // squares, is k₁. It is held to the share of that remainder that the CM's travel in
+    // sim06's start lag (finding 1: τ = 0.265 ft/s over stage 1's thrust acceleration) can
+    // make, |Fz| ẋ_cm τ, since that offset of the CM is not in the recomputation.
+    let burn = during(&s, 1.0..burnout1() - 0.05);
+    let (num, den) = burn.iter().fold((0.0, 0.0), |(n, d), &i| {
+        (n + beyond(i) * c.q_air[i], d + c.q_air[i] * c.q_air[i])
+    });
+    let k1 = half_inertia_rate(1);
+    let tau = 0.265 * FT / (17e6 / 314_000.0);
+    let cm_speed = (16.918_79 - 9.421_642) / burnout1();
+    let fz = (s.get)("aero_bodyForce_lbf_Z");
+    let lag = burn.iter().map(|&i| fz[i].abs() * LBF).fold(0.0, f64::max) * cm_speed * tau;
+    let largest = burn.iter().map(|&i| beyond(i).abs()).fold(0.0, f64::max);
     assert!(
-        (q_aloft[last] / q_aloft[first] - 1.0).abs() < 0.01,
-        "aloft's rate above the air: {} to {} deg/s",
-        q_aloft[first],
-        q_aloft[last]
+        (num / den / k1 - 1.0).abs() < lag / largest,
+        "sim06's stage-1 burn: {} N·m·s of q_air beyond the files, k₁ = {k1} (lag share {})",
+        num / den,
+        lag / largest
     );
-    assert!(
-        q[*idx.last().unwrap()] / q[idx[0]] > 2.0,
-        "sim06's rate grows more than twofold"
-    );
+    assert!(largest > 1e4, "the term is {largest} N·m in stage 1");
 }
 
-fn sim06_start(v: &mut Value) {
-    v["initial"].as_object_mut().unwrap().remove("velocity");
-    v["initial"]["velocity_ned"] = json!(["0 m/s", "0 m/s", "-0.1 m/s"]);
-}
-
-/// NASA's files, with stage 1's thrust (`stage1maxThrust`, 17 MN) made 0.1 % higher.
-struct StageOneThrustHigh;
-impl aloft::scenario::Files for StageOneThrustHigh {
+/// NASA's files, read through `inner`, with stage 1's thrust (`stage1maxThrust`, 17 MN) made
+/// 0.1 % higher.
+struct StageOneThrustHigh<F>(F);
+impl<F: aloft::scenario::Files> aloft::scenario::Files for StageOneThrustHigh<F> {
     fn read(&self, reference: &str) -> Result<String, String> {
-        let text = support::models().read(reference)?;
+        let text = self.0.read(reference)?;
         if !reference.ends_with("twostage_prop.dml") {
             return Ok(text);
         }
@@ -597,6 +669,95 @@ impl aloft::scenario::Files for StageOneThrustHigh {
     }
 }
 
+/// examples/scenarios/case17_as_sim06_flew_it.json, through `files` (given the examples folder).
+fn as_sim06_flew_it<F: aloft::scenario::Files>(files: impl Fn(&std::path::Path) -> F) -> Recording {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios");
+    let text = std::fs::read_to_string(dir.join("case17_as_sim06_flew_it.json")).unwrap();
+    let mut sim = Simulation::from_json(&text, &files(&dir)).unwrap();
+    sim.run().unwrap();
+    recording_of(&sim)
+}
+
+#[test]
+fn flown_with_sim06_s_two_departures_aloft_follows_sim06_closer_than_a_tenth_of_a_percent_of_thrust_moves_it()
+{
+    // examples/scenarios/case17_as_sim06_flew_it.json flies the case from sim06's start with
+    // the two departures the tests above measure. It is a diagnostic, not the case: the
+    // departures are read from the data it is compared with. What it shows is that the rest of
+    // the physics resolves a 0.1 % model change against sim06: at each event and at 200 s, a
+    // stage-1 thrust ×1.001 moves the altitude more than the twin differs from sim06.
+    let models = |dir: &std::path::Path| support::data::ModelFiles::new(&support::nesc_dir(), dir);
+    let twin = as_sim06_flew_it(models);
+    let mutated = as_sim06_flew_it(|dir| StageOneThrustHigh(models(dir)));
+    let s = sim06_recording();
+
+    // The twin flies what the measurement found: its aerodynamic moment is the files' with
+    // sim06's area, and its rate term (a moment of the vehicle's own, reported with the
+    // thrust's) is k q_air.
+    let c = recompute(&twin);
+    let files = moment_the_files_give(&twin, &c, SIM06_S_M2);
+    let (aero, term) = (
+        (twin.get)("aero_bodyMoment_ftlbf_M"),
+        (twin.get)("thrust_bodyMoment_ftlbf_M"),
+    );
+    for i in 0..twin.time.len() {
+        let m = aero[i] * FT * LBF;
+        assert!(
+            (m - files[i]).abs() <= RECOMPUTED * m.abs() + 1e-9,
+            "the twin's aerodynamic moment at {} s",
+            twin.time[i]
+        );
+        let t = twin.time[i];
+        let k = if t < burnout1() {
+            half_inertia_rate(1)
+        } else if t > staging() {
+            half_inertia_rate(2)
+        } else {
+            0.0
+        };
+        let expected = k * c.q_air[i];
+        assert!(
+            (term[i] * FT * LBF - expected).abs() <= RECOMPUTED * expected.abs() + 1e-9,
+            "the twin's rate term at {t} s: {} N·m, k q_air = {expected}",
+            term[i] * FT * LBF
+        );
+    }
+
+    let at = |r: &Recording, t: f64| {
+        let i = r.time.iter().position(|&x| (x - t).abs() < 1e-6).unwrap();
+        (r.get)("altitudeMsl_ft")[i]
+    };
+    // The samples after each event (0.1 s apart), and the end.
+    let samples = [
+        (burnout1() * 10.0).ceil() / 10.0,
+        (staging() * 10.0).ceil() / 10.0,
+        (burnout2() * 10.0).ceil() / 10.0,
+        200.0,
+    ];
+    for t in samples {
+        let (h, h_sim06, h_mutated) = (at(&twin, t), at(&s, t), at(&mutated, t));
+        assert!(
+            (h - h_sim06).abs() < (h_mutated - h).abs(),
+            "at {t} s: the twin is {} ft from sim06, the thrust ×1.001 moves it {} ft",
+            h - h_sim06,
+            h_mutated - h
+        );
+    }
+    // As written the case differs from sim06 far more than that (45.8 kft at 200 s): the
+    // comparison the report shows resolves the mutation only to stage-1 burnout.
+    let as_written = aloft_recording(sim06_start);
+    let d = (at(&as_written, 200.0) - at(&s, 200.0)).abs();
+    assert!(
+        d > 10.0 * (at(&mutated, 200.0) - at(&twin, 200.0)).abs(),
+        "{d} ft"
+    );
+}
+
+fn sim06_start(v: &mut Value) {
+    v["initial"].as_object_mut().unwrap().remove("velocity");
+    v["initial"]["velocity_ned"] = json!(["0 m/s", "0 m/s", "-0.1 m/s"]);
+}
+
 #[test]
 fn a_tenth_of_a_percent_more_stage_1_thrust_moves_every_event_far_beyond_its_tolerance() {
     // docs/verification.md, case 17: at constant Isp the same propellant burns 0.1 % sooner,
@@ -604,7 +765,8 @@ fn a_tenth_of_a_percent_more_stage_1_thrust_moves_every_event_far_beyond_its_tol
     // test holds the events to.
     use aloft::scenario::Scenario;
     let v: Value = serde_json::from_str(aloft::cases::json("17").unwrap()).unwrap();
-    let mut sim = Simulation::new(Scenario::from_value(&v, &StageOneThrustHigh).unwrap()).unwrap();
+    let mut sim =
+        Simulation::new(Scenario::from_value(&v, &StageOneThrustHigh(support::models())).unwrap()).unwrap();
     sim.run().unwrap();
     let early = burnout1() - burnout1() / 1.001;
     for (name, nominal) in [

@@ -45,8 +45,11 @@
 //!
 //! NASA's two-stage package defines none of them, and CASES.md notes that none appear
 //! intended. Adding one would fly a different vehicle from the one its files describe.
-//! The moment sim06 reports after staging is not one of them either (docs/verification.md,
-//! case 17): it grows with the pitch rate but goes on after burnout, when ṁ = 0.
+//! sim06, the one NASA tool with data for case 17, flies one such term: half the burning
+//! stage's inertia rate times the pitch rate relative to the air, with the rate's sign,
+//! and stage 2's goes on after its burnout (docs/verification.md, case 17, measured from
+//! its CSV). aloft does not; examples/scenarios/case17_as_sim06_flew_it.json adds it as a
+//! model of its own, to show the rest of the difference from sim06 is small.
 //!
 //! The quaternion is normalised wherever it is used, and the integrators project it back
 //! to unit norm after every step.
