@@ -310,3 +310,26 @@ fn a_model_default_outside_its_own_range_is_a_fault_of_the_file() {
     // Given a value, the default is not used.
     assert!(engines(files, &engine_scenario(&[("engine.dml", "")], 0.5)).is_ok());
 }
+
+#[test]
+fn a_negative_zero_set_on_an_input_is_kept_as_set() {
+    // 0.0 and −0.0 compare equal, but a model can tell them apart (atan2(−0, −1) = −π): an
+    // input set to −0.0 holds −0.0, as every other value is held as set.
+    let mut sim = build(&f16_json()).unwrap();
+    sim.run_until(1.0).unwrap();
+    let k = sim.model().vehicle.input_index("pilotControl_lat").unwrap();
+    sim.set_input_value(k, 0.0).unwrap();
+    assert_eq!(
+        sim.input("pilotControl_lat").map(f64::to_bits),
+        Some(0.0f64.to_bits())
+    );
+    sim.set_input_value(k, -0.0).unwrap();
+    assert_eq!(
+        sim.input("pilotControl_lat").map(f64::to_bits),
+        Some((-0.0f64).to_bits())
+    );
+    assert_eq!(
+        sim.model().vehicle.input_values()[k].to_bits(),
+        (-0.0f64).to_bits()
+    );
+}

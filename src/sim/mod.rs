@@ -597,7 +597,7 @@ impl Simulation {
             .vehicle
             .set_input_value(index, value)
             .map_err(Error::Simulation)?;
-        if before != Some(value) {
+        if before.map(f64::to_bits) != Some(value.to_bits()) {
             self.restart_integrator();
         }
         Ok(())

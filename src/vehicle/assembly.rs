@@ -1771,7 +1771,8 @@ impl Vehicle {
                 crate::units::show(value)
             ));
         }
-        if self.input_values[index] != value {
+        // By bits, so that −0.0 replaces 0.0 (a model may tell them apart, through atan2).
+        if self.input_values[index].to_bits() != value.to_bits() {
             self.input_values[index] = value;
             self.dirty = true;
         }
