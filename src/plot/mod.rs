@@ -811,6 +811,34 @@ fn event_marks<'a, DB: DrawingBackend + 'a>(
     Ok(())
 }
 
+/// The end of a time figure: aloft's curve (wide, translucent red) and each visible tool's
+/// over the window `xs`, then the selection and cursor marks; the figure's layout.
+fn curves_and_marks<'a, DB: DrawingBackend + 'a>(
+    mut chart: Chart<'a, DB>,
+    ours: &Curve,
+    visible: &[(&String, &Curve)],
+    (xs, ys): ((f64, f64), (f64, f64)),
+    view: &View,
+    style: &Style,
+) -> Result<Layout, String> {
+    draw_pieces(
+        &mut chart,
+        &clip(ours, Some(xs)),
+        OURS.mix(0.45).stroke_width(style.px(4.0)),
+    )?;
+    for (id, c) in visible {
+        draw_pieces(
+            &mut chart,
+            &clip(c, Some(xs)),
+            colour(id).stroke_width(style.px(1.3)),
+        )?;
+    }
+    let mut marked: Vec<(&Curve, RGBColor)> = vec![(ours, OURS)];
+    marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
+    marks(&mut chart, view, ys, &marked, style)?;
+    Ok(layout(&chart, xs, ys))
+}
+
 fn marks<'a, DB: DrawingBackend + 'a>(
     chart: &mut Chart<'a, DB>,
     view: &View,
@@ -890,26 +918,10 @@ pub fn draw_values<DB: DrawingBackend>(
     let ys = padded(lo, hi);
     let mut chart = chart(&body, xs, ys, ("time (s)", &fig.unit), style)?;
     event_marks(&mut chart, &fig.events, xs, ys, style)?;
-    let window = Some(xs);
     if let Some(b) = &fig.baseline {
-        draw_pieces(&mut chart, &clip(b, window), BEFORE.stroke_width(style.px(1.5)))?;
+        draw_pieces(&mut chart, &clip(b, Some(xs)), BEFORE.stroke_width(style.px(1.5)))?;
     }
-    draw_pieces(
-        &mut chart,
-        &clip(&fig.ours, window),
-        OURS.mix(0.45).stroke_width(style.px(4.0)),
-    )?;
-    for (id, c) in &visible {
-        draw_pieces(
-            &mut chart,
-            &clip(c, window),
-            colour(id).stroke_width(style.px(1.3)),
-        )?;
-    }
-    let mut marked: Vec<(&Curve, RGBColor)> = vec![(&fig.ours, OURS)];
-    marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
-    marks(&mut chart, view, ys, &marked, style)?;
-    Ok(layout(&chart, xs, ys))
+    curves_and_marks(chart, &fig.ours, &visible, (xs, ys), view, style)
 }
 
 /// Draw the differences from the NASA median of a channel: aloft's (wide, translucent red,
@@ -979,23 +991,7 @@ pub fn draw_errors<DB: DrawingBackend>(
             BLACK.mix(0.4).stroke_width(style.px(1.0)),
         )))
         .map_err(err)?;
-    let window = Some(xs);
-    draw_pieces(
-        &mut chart,
-        &clip(&fig.error, window),
-        OURS.mix(0.45).stroke_width(style.px(4.0)),
-    )?;
-    for (id, c) in &visible {
-        draw_pieces(
-            &mut chart,
-            &clip(c, window),
-            colour(id).stroke_width(style.px(1.3)),
-        )?;
-    }
-    let mut marked: Vec<(&Curve, RGBColor)> = vec![(&fig.error, OURS)];
-    marked.extend(visible.iter().map(|(id, c)| (*c, colour(id))));
-    marks(&mut chart, view, ys, &marked, style)?;
-    Ok(layout(&chart, xs, ys))
+    curves_and_marks(chart, &fig.error, &visible, (xs, ys), view, style)
 }
 
 /// A track figure's frame: the canvas cleared, the title and legend (aloft and each tool
