@@ -659,7 +659,13 @@ fn trim_says_a_trimmed_speed_and_flight_path_in_the_units_the_start_gives() {
         "{trim}"
     );
     for (name, value) in &sim.trim().unwrap().values {
-        assert_eq!(trim["values"][name].as_f64(), Some(*value), "{name}");
+        // The CLI prints the shortest text that reads back as the value; serde_json's default
+        // reading of it (without its float_roundtrip feature) may land an ulp away.
+        let printed = trim["values"][name].as_f64().unwrap();
+        assert!(
+            (printed - value).abs() <= value.abs() * f64::EPSILON,
+            "{name}: {printed} against {value}"
+        );
     }
     let o = aloft(&["trim", example.to_str().unwrap()]);
     let out = stdout(&o);

@@ -123,10 +123,11 @@ fn the_navion_modes_are_nelsons() {
     // −8.435, spiral −0.0087, printed to 2-4 digits. aloft's model is nonlinear, on the WGS-84
     // Earth, with the thrust along the body axis, and differs from his linear equations where
     // docs/vehicles.md measures it on them: his longitudinal equations leave out Zq, the lift of
-    // his CLq (1.3 % of the short period's frequency, 1 % of the phugoid's); his lateral ones the
-    // drag that a sideslip turns sideways in wind axes (2 % of the Dutch roll's real part); his
-    // lateral example computes with Cnβ = 0.0701 where the table gives 0.071 (0.6 % of the Dutch
-    // roll's frequency, 5 % of the spiral). Each bound is the larger of those and the digits.
+    // his CLq (1.3 % of the short period's frequency, 1 % of the phugoid's); his lateral
+    // example computes with Cnβ = 0.0701 where the table gives 0.071 (0.6 % of the Dutch roll's
+    // frequency, 5 % of the spiral). Each bound is the larger of those and the digits. The
+    // file's forces act in stability axes, as his derivatives do (in wind axes the Dutch roll
+    // is 2 % more damped: the next test).
     let mode = modes(&navion());
     let (re, im) = mode("short period");
     close(re, -2.51, 0.02, "short period damping");
@@ -135,10 +136,39 @@ fn the_navion_modes_are_nelsons() {
     close(im, 0.213, 0.02, "phugoid frequency");
     close(re, -0.017, 0.1, "phugoid damping");
     let (re, im) = mode("Dutch roll");
-    close(re, -0.487, 0.03, "Dutch roll damping");
+    close(re, -0.487, 0.01, "Dutch roll damping");
     close(im, 2.335, 0.01, "Dutch roll frequency");
     close(mode("roll subsidence").0, -8.435, 0.01, "roll");
     close(mode("spiral").0, -0.0087, 0.06, "spiral");
+}
+
+#[test]
+fn in_wind_axes_a_sideslip_turns_the_navion_s_drag_sideways_and_damps_its_dutch_roll_as_cy_beta_minus_cd0() {
+    // docs/vehicles.md: with the forces in wind axes the body-axis side force per β is
+    // (CYβ − CD0) q̄S, and Nelson's lateral equations with CYβ − CD0 = −0.564 − 0.05 for CYβ
+    // give −0.498 ± 2.349i, and with CYβ −0.487 ± 2.347i (worked with the file's coefficients,
+    // Cnβ = 0.071; 3 digits). The
+    // longitudinal modes are those of stability axes (to 1e-9; at zero sideslip the axes are
+    // one, and only the linear model's lateral perturbations tell them apart).
+    let stability = modes(&navion());
+    let mut v = navion();
+    v["vehicle"]["aero"]["force_axes"] = serde_json::json!("wind");
+    let wind = modes(&v);
+    // Each axes' root sits as near his equations' as the other's does: within 0.5 % (the
+    // digits, and the 0.3 % the stability-axes root differs from his −0.487 ± 2.347i by).
+    let (re, im) = wind("Dutch roll");
+    let (re_s, im_s) = stability("Dutch roll");
+    close(re, -0.498, 0.005, "Dutch roll damping in wind axes");
+    close(im, 2.349, 0.005, "Dutch roll frequency in wind axes");
+    close(re_s, -0.487, 0.005, "Dutch roll damping in stability axes");
+    close(im_s, 2.347, 0.005, "Dutch roll frequency in stability axes");
+    // And the shift between them is his: −0.011 (±0.001 of the digits).
+    close(re - re_s, -0.011, 0.1, "the wind axes' extra damping");
+    for name in ["short period", "phugoid"] {
+        let ((a, b), (c, d)) = (wind(name), stability(name));
+        close(a, c, 1e-9, name);
+        close(b, d, 1e-9, name);
+    }
 }
 
 #[test]
@@ -420,6 +450,14 @@ fn what_the_model_cannot_fly_is_refused_naming_the_field() {
         ),
         (serde_json::json!({ "span": "0 ft" }), "vehicle.aero.span: must be positive"),
         (serde_json::json!({ "CX": {} }), "vehicle.aero.CX: unknown field"),
+        (
+            serde_json::json!({ "force_axes": "body" }),
+            "vehicle.aero.force_axes: 'body' is not one of \"wind\" (the default) or \"stability\"",
+        ),
+        (
+            serde_json::json!({ "force_axes": 1 }),
+            "vehicle.aero.force_axes: expected a string, found a number",
+        ),
     ] {
         let mut v = navion();
         for (k, x) in edit.as_object().unwrap() {

@@ -7,7 +7,7 @@ use super::reader::{number_at, Obj};
 use crate::error::{Error, Result};
 use crate::math::DVec3;
 use crate::units::{show, Dimension as D};
-use crate::vehicle::derivatives::{Control, DerivativeAero, Terms, Thrust};
+use crate::vehicle::derivatives::{Control, DerivativeAero, ForceAxes, Terms, Thrust};
 
 /// The coefficients, in the order of [`DerivativeAero::coefficients`].
 const COEFFICIENTS: [&str; 6] = ["CL", "CD", "CY", "Cl", "Cm", "Cn"];
@@ -39,8 +39,19 @@ pub(super) fn parse_aero(o: Obj) -> Result<DerivativeAero> {
             coefficients[k].controls = vec![0.0; controls.len()];
         }
     }
+    let force_axes = match o.opt_string("force_axes")? {
+        None | Some("wind") => ForceAxes::Wind,
+        Some("stability") => ForceAxes::Stability,
+        Some(other) => {
+            return Err(o.err(
+                "force_axes",
+                format!("'{other}' is not one of \"wind\" (the default) or \"stability\""),
+            ))
+        }
+    };
     o.finish(&[
         "model",
+        "force_axes",
         "reference_area",
         "span",
         "chord",
@@ -61,6 +72,7 @@ pub(super) fn parse_aero(o: Obj) -> Result<DerivativeAero> {
         controls,
         coefficients,
         thrust: None,
+        force_axes,
     })
 }
 
@@ -186,5 +198,6 @@ pub(super) fn thrust_only(thrust: Thrust) -> DerivativeAero {
         controls: Vec::new(),
         coefficients: Default::default(),
         thrust: Some(thrust),
+        force_axes: ForceAxes::Wind,
     }
 }

@@ -12,8 +12,9 @@
 //! r̂ = r b/2V the rates relative to the air made non-dimensional, and δ each named control
 //! (elevator, aileron, rudder, flaps, ...; derivatives per radian of deflection). Lift, drag
 //! and side force act in wind axes (lift perpendicular to the air-relative velocity in the
-//! body x–z plane, drag along −V, side force along the wind y axis), the moments in body axes
-//! about the moment reference centre, as for [`super::ConstantAero`].
+//! body x–z plane, drag along −V, side force along the wind y axis), as for
+//! [`super::ConstantAero`], or in stability axes ([`ForceAxes`]: the textbooks' stability
+//! derivatives); the moments in body axes about the moment reference centre.
 //!
 //! The controls are vehicle inputs in degrees, with the limits the scenario gives (refused
 //! beyond them, as a DAVE-ML input's range), and so is the throttle of the optional thrust
@@ -38,8 +39,9 @@
 //!   with `a₀` the rate without contact forces
 //!   ([`FlightCondition::v_air_b_rate_unloaded`](super::FlightCondition::v_air_b_rate_unloaded)).
 //! - Of the loads, only these terms depend on α̇, and along `z_w` only the lift: the drag and
-//!   side force act along the other two wind axes (the drag polar's `K CL²`, quadratic in α̇
-//!   through CL, is drag). So `z_w · F` is affine in α̇, and with `F₀` every contact force at
+//!   side force act along the other two wind axes, or along body y and −V in the plane of
+//!   symmetry in stability axes, both perpendicular to `z_w` (the drag polar's `K CL²`,
+//!   quadratic in α̇ through CL, is drag). So `z_w · F` is affine in α̇, and with `F₀` every contact force at
 //!   α̇ = 0 (the vehicle's other models, the thrust and the external force included) and
 //!   `L = q̄ S CLα̇ c̄/2V` the lift per unit α̇,
 //!   `α̇ = α̇₀ / (1 + L/(m √(u²+w²)))`, `α̇₀ = (u ẇ₀ − w u̇₀)/(u² + w²)` of `a₀ + F₀/m`.
@@ -159,6 +161,23 @@ pub struct DerivativeAero {
     pub coefficients: [Terms; 6],
     /// Thrust, if this model gives it.
     pub thrust: Option<Thrust>,
+    /// The axes lift, drag and side force act along.
+    pub force_axes: ForceAxes,
+}
+
+/// The axes a derivative model's lift, drag and side force act along (its moments are in
+/// body axes either way).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ForceAxes {
+    /// Wind axes: drag along −V, side force along the wind y axis, lift perpendicular to V in
+    /// the plane of symmetry. A sideslip turns the drag sideways, so the body-axis side force
+    /// per β is (CYβ − CD) q̄S.
+    #[default]
+    Wind,
+    /// Stability axes, as textbook stability derivatives are given (Nelson, Etkin): drag
+    /// along −V projected into the plane of symmetry, side force along body y, lift
+    /// perpendicular to both. The body-axis side force per β is CYβ q̄S.
+    Stability,
 }
 
 /// Below this, the loop of the α̇ terms is refused: the solution divides by
@@ -289,7 +308,12 @@ impl DerivativeAero {
         let cl = c[0];
         let cd = c[1] + self.coefficients[1].cl2 * cl * cl;
         let qs = fc.qbar * self.area;
-        let force = super::wind_axes_force(fc.alpha, fc.beta, qs * cd, qs * c[2], qs * cl);
+        // The stability axes are the wind axes at zero sideslip.
+        let beta = match self.force_axes {
+            ForceAxes::Wind => fc.beta,
+            ForceAxes::Stability => 0.0,
+        };
+        let force = super::wind_axes_force(fc.alpha, beta, qs * cd, qs * c[2], qs * cl);
         let moment = DVec3::new(
             qs * self.span * c[3],
             qs * self.chord * c[4],
@@ -376,6 +400,7 @@ mod tests {
                 position: DVec3::new(0.0, 0.0, 0.5),
                 throttle: "throttle".into(),
             }),
+            force_axes: ForceAxes::Wind,
         }
     }
 
@@ -451,7 +476,65 @@ mod tests {
     }
 
     #[test]
+    fn in_stability_axes_the_side_force_is_along_body_y_and_the_drag_along_v_in_the_plane_of_symmetry() {
+        let w = Wiring {
+            controls: vec![(0, 1.0), (1, 1.0)],
+            throttle: Some((2, 1.0)),
+            rho0: 1.2,
+        };
+        let inputs = [3.0, -2.0, 0.7];
+        let fc = flight();
+        let mut m = model();
+        m.coefficients[2].beta = -0.6;
+        let (wind, _) = m.loads(&fc, &inputs, &w, 0.0);
+        m.force_axes = ForceAxes::Stability;
+        let (stab, _) = m.loads(&fc, &inputs, &w, 0.0);
+        // The same coefficients, in the axes each names.
+        let qs = fc.qbar * m.area;
+        let cl = stab.force.dot(DVec3::new(fc.alpha.sin(), 0.0, -fc.alpha.cos())) / qs;
+        let cd = -stab.force.dot(DVec3::new(fc.alpha.cos(), 0.0, fc.alpha.sin())) / qs;
+        let cy = stab.force.y / qs;
+        let (sa, ca, sb, cb) = (fc.alpha.sin(), fc.alpha.cos(), fc.beta.sin(), fc.beta.cos());
+        let x_w = DVec3::new(ca * cb, sb, sa * cb);
+        let y_w = DVec3::new(-ca * sb, cb, -sa * sb);
+        let z_w = DVec3::new(-sa, 0.0, ca);
+        assert!((-wind.force.dot(x_w) / qs - cd).abs() < 1e-12, "the same drag");
+        assert!(
+            (wind.force.dot(y_w) / qs - cy).abs() < 1e-12,
+            "the same side force"
+        );
+        assert!((-wind.force.dot(z_w) / qs - cl).abs() < 1e-12, "the same lift");
+        // In wind axes the sideslip turns the drag sideways: body y gets −CD sin β of it.
+        assert!((wind.force.y / qs - (cy * cb - cd * sb)).abs() < 1e-12);
+        assert!((stab.force.y - wind.force.y).abs() > 0.01 * qs * cd * sb);
+        // The moments are body-axis in both.
+        assert_eq!(stab.moment, wind.moment);
+        // At zero sideslip the two are one, bit for bit.
+        let level = FlightCondition {
+            beta: 0.0,
+            v_air_b: DVec3::new(fc.v_air_b.x, 0.0, fc.v_air_b.z),
+            ..fc
+        };
+        let (s0, _) = m.loads(&level, &inputs, &w, 0.0);
+        m.force_axes = ForceAxes::Wind;
+        let (w0, _) = m.loads(&level, &inputs, &w, 0.0);
+        assert_eq!(s0, w0);
+    }
+
+    #[test]
     fn the_alpha_dot_loop_solution_is_the_fixed_point_of_the_same_equations() {
+        // In both force axes: the drag and side force are perpendicular to −z of the wind axes
+        // in each, so the loop is the same linear equation.
+        for axes in [ForceAxes::Wind, ForceAxes::Stability] {
+            alpha_dot_loop_is_solved_exactly(axes);
+        }
+    }
+
+    fn alpha_dot_loop_is_solved_exactly(axes: ForceAxes) {
+        let model = || DerivativeAero {
+            force_axes: axes,
+            ..with_alpha_dot(2.5)
+        };
         let w = Wiring {
             controls: vec![(0, 1.0), (1, 1.0)],
             throttle: Some((2, 1.0)),
@@ -465,11 +548,11 @@ mod tests {
         let v = fc.v_air_b;
         // α̇ of the motion the loads at α̇ give: α̇ = (u ẇ − w u̇)/(u² + w²).
         let motion = |alpha_dot: f64| {
-            let (l, t) = with_alpha_dot(2.5).loads(&fc, &inputs, &w, alpha_dot);
+            let (l, t) = model().loads(&fc, &inputs, &w, alpha_dot);
             let a = fc.v_air_b_rate_unloaded + (other + l.force + t.force) / mass;
             (v.x * a.z - v.z * a.x) / (v.x * v.x + v.z * v.z)
         };
-        let m = with_alpha_dot(2.5);
+        let m = model();
         let (l0, t0) = m.loads(&fc, &inputs, &w, 0.0);
         let exact = m.alpha_dot(&fc, other + l0.force + t0.force, mass).unwrap();
         // Brute force: iterate α̇ ← motion(α̇) from 0. The map contracts by

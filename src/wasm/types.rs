@@ -69,6 +69,8 @@ export type AeroSpec =
   | { model: "constant"; reference_area: Quantity; span: Quantity; chord: Quantity; min_airspeed?: Quantity; coefficients: Coefficients }
   | {
       model: "derivatives"; reference_area: Quantity; span: Quantity; chord: Quantity; min_airspeed?: Quantity;
+      /** The axes lift, drag and side force act along: "wind" (the default) or "stability" (textbook stability derivatives). */
+      force_axes?: "wind" | "stability";
       /** Named controls, vehicle inputs in degrees within min..max. */
       controls?: Record<string, { min: Quantity; max: Quantity; initial?: Quantity }>;
       CL?: DerivativeTerms; CD?: DerivativeTerms; CY?: DerivativeTerms; Cl?: DerivativeTerms; Cm?: DerivativeTerms; Cn?: DerivativeTerms;
