@@ -654,6 +654,39 @@ fn sim06_s_pitching_moment_adds_half_the_inertia_rate_of_the_burning_stage_times
     assert!(largest > 1e4, "the term is {largest} N·m in stage 1");
 }
 
+#[test]
+fn above_86_km_sim06_holds_the_temperature_at_336_5_degr_where_us_1976_heats_the_thermosphere() {
+    // The report's temperature, speed of sound, Mach and density channels part from sim06
+    // after 80 s (docs/verification.md, case 17, finding 5): sim06 follows US 1976 to 86 km
+    // and then holds 336.5 °R (186.94 K, the Standard's temperature at the top of its lower
+    // layers) at every sample above, where the Standard's thermosphere heats past 1000 °R by
+    // 150 km. Its density then falls far faster than the Standard's.
+    let above = 86_000.0 / FT;
+    let s = sim06_recording();
+    let (h, temperature) = ((s.get)("altitudeMsl_ft"), (s.get)("ambientTemperature_dgR"));
+    let high: Vec<usize> = (0..s.time.len()).filter(|&i| h[i] > above).collect();
+    assert!(high.len() > 1000, "{} samples above 86 km", high.len());
+    for &i in &high {
+        assert_eq!(temperature[i], 336.5, "sim06 at {} s, {} ft", s.time[i], h[i]);
+    }
+    let below: Vec<usize> = (0..s.time.len()).filter(|&i| h[i] < above).collect();
+    assert!(
+        below.iter().all(|&i| temperature[i] != 336.5),
+        "below 86 km it is the Standard's"
+    );
+    let mut sim = case17(|_| {});
+    sim.run().unwrap();
+    let (ha, ta) = (
+        channel(&sim, "altitudeMsl_ft"),
+        channel(&sim, "ambientTemperature_dgR"),
+    );
+    for i in 0..ha.len() {
+        if ha[i] > 150_000.0 / FT {
+            assert!(ta[i] > 1000.0, "aloft at {} ft: {} °R", ha[i], ta[i]);
+        }
+    }
+}
+
 /// NASA's files, read through `inner`, with stage 1's thrust (`stage1maxThrust`, 17 MN) made
 /// 0.1 % higher.
 struct StageOneThrustHigh<F>(F);
