@@ -308,6 +308,15 @@ fn case_17_is_compared_with_sim06_without_a_verdict_under_both_readings_of_its_s
         "every channel of sim06's file is compared"
     );
     assert!(r.channels.iter().all(|c| c.distance.is_finite()));
+    // The report says how sim06 departs from the files (the tests below measure each), and
+    // still compares it on every channel.
+    let said: Vec<&str> = r.departures.iter().map(|d| d.what.as_str()).collect();
+    assert_eq!(said.len(), 3, "{said:?}");
+    assert!(r.departures.iter().all(|d| d.tool == "06"));
+    assert!(said[0].contains("pi (1.5 m)^2") && said[1].contains("half the burning stage's pitch-inertia rate"));
+    assert!(said[2].contains("336.5 degR"));
+    let text = check::format_case_table(&r);
+    assert!(text.contains("sim 06 departs from the case's files (compared all the same): its aerodynamic forces"), "{text}");
 }
 
 #[test]

@@ -258,6 +258,25 @@ fn verification_sections_are_checked() {
     );
     let e = case_error_of(|v| v["verification"]["files"]["Atmos_10_sim_01.csv"] = "0".repeat(64).into());
     assert!(e.contains("is not one of case 09's NASA files"), "{e}");
+    // A departure names a tool the case has files of, and says what it flies.
+    let e = case_error_of(|v| {
+        v["verification"]["departures"] = serde_json::json!([{"tool": "07", "what": "x"}]);
+    });
+    assert_eq!(
+        e,
+        "scenario: verification.departures[0].tool: '07' is not the tool of one of this case's files"
+    );
+    let e = case_error_of(|v| {
+        v["verification"]["departures"] = serde_json::json!([{"tool": "01", "what": "  "}]);
+    });
+    assert_eq!(
+        e,
+        "scenario: verification.departures[0].what: a departure needs what the tool flies written"
+    );
+    let e = case_error_of(|v| {
+        v["verification"]["departures"] = serde_json::json!([{"tool": "01", "what": "x", "patch": {}}]);
+    });
+    assert!(e.starts_with("scenario: verification.departures[0].patch: unknown field"), "{e}");
     let e = case_error_of(|v| {
         v.as_object_mut().unwrap().remove("verification");
     });

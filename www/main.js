@@ -119,9 +119,16 @@ async function showNow(id, edited = null, complete = false) {
     $("#case-title").textContent = `Case ${id}${edited ? ", edited" : ""}: ${scenario.name ?? "unnamed"}`;
     $("#case-description").textContent = scenario.description ?? "";
     // Tools the case leaves out, with the reason its case file gives (from CASES.md).
-    $("#exclusions").replaceChildren(...(report?.excluded ?? []).map((e) => Object.assign(document.createElement("li"), {
-      textContent: `sim ${e.tool} left out of ${e.channels.length ? e.channels.join(", ") : "every channel"}: ${e.reason}`,
-    })));
+    // And what a tool is measured to fly that the files do not define (compared all the same).
+    $("#exclusions").replaceChildren(
+      ...(report?.excluded ?? []).map((e) => Object.assign(document.createElement("li"), {
+        textContent: `sim ${e.tool} left out of ${e.channels.length ? e.channels.join(", ") : "every channel"}: ${e.reason}`,
+      })),
+      ...(report?.departures ?? []).map((d) => Object.assign(document.createElement("li"), {
+        className: "departure",
+        textContent: `sim ${d.tool} departs from the case's files (compared all the same): ${d.what}`,
+      })),
+    );
     $("#timing").textContent =
       `aloft flew ${fmtValue(state.view.duration)} s of this ${edited ? "scenario" : "case"} in ${state.view.runMs.toFixed(1)} ms in your browser` +
       (edited || !state.view.hasData ? "." : ` (its verification's other runs and comparisons ${state.view.verifyMs.toFixed(1)} ms).`) +

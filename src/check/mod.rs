@@ -22,7 +22,7 @@ mod stepwise;
 pub use compare::{compare_channel, median_spread, ChannelReport, Floors, Rule, ROUNDOFF};
 pub use reference::{compact_csv, nominal_time, print_resolution, tool_from_file_name, Column, ToolData};
 pub use report::{calibration_totals, format_case_summary, format_case_table, format_summary, Report};
-pub use spec::{check_verification_section, CaseDef, Exclusion, VerificationSpec};
+pub use spec::{check_verification_section, CaseDef, Departure, Exclusion, VerificationSpec};
 pub use stepwise::Verification;
 
 use serde::{Deserialize, Serialize};
@@ -245,6 +245,16 @@ pub struct ExclusionNote {
     pub reason: String,
 }
 
+/// What a tool is measured to fly that the case's files do not define, as the case file
+/// says it ([`Departure`]).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct DepartureNote {
+    /// Tool number.
+    pub tool: String,
+    /// What it flies, and where that is measured.
+    pub what: String,
+}
+
 /// Verification of one case.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CaseReport {
@@ -260,6 +270,9 @@ pub struct CaseReport {
     pub data: DataReport,
     /// Tools left out, with reasons.
     pub excluded: Vec<ExclusionNote>,
+    /// Tools' measured departures from the case's files (compared all the same).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub departures: Vec<DepartureNote>,
     /// Per-channel figures, in the case file's order.
     pub channels: Vec<ChannelReport>,
     /// Compared channels that no tool reports.
@@ -470,6 +483,14 @@ pub fn compare_case(
         tools: tools.iter().map(|t| t.tool.clone()).collect(),
         data,
         excluded,
+        departures: spec
+            .departures
+            .iter()
+            .map(|d| DepartureNote {
+                tool: d.tool.clone(),
+                what: d.what.clone(),
+            })
+            .collect(),
         channels,
         missing,
         digest: format!("{:016x}", sim.recorder().digest()),

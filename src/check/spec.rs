@@ -9,9 +9,14 @@
 //!   "folder": "Atmos_01_DroppedSphere",
 //!   "files": { "Atmos_01_sim_01.csv": "<SHA-256 of the file as NASA distributes it>", ... },
 //!   "channels": ["altitudeMsl_ft", ...],
-//!   "exclude": [{ "tool": "02", "channels": [...], "reason": "..." }]
+//!   "exclude": [{ "tool": "02", "channels": [...], "reason": "..." }],
+//!   "departures": [{ "tool": "06", "what": "..." }]
 //! }
 //! ```
+//!
+//! A departure is what a tool is measured to fly that the case's files do not define, said
+//! in the reports beside the figures so that a distance it makes is read with its cause. It
+//! changes nothing that is flown or judged: the tool stays in every comparison.
 //!
 //! There is no place for hand-written floors: every floor of the family test comes from the
 //! rules in [`super::compare`], which give the same answer on data nobody has looked at.
@@ -36,6 +41,16 @@ pub struct Exclusion {
     pub reason: String,
 }
 
+/// What a tool is measured to fly that the case's files do not define (said in reports; it
+/// changes nothing flown or judged).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Departure {
+    /// NASA tool number as in the file names, for example `"06"`.
+    pub tool: String,
+    /// What it flies, and where that is measured.
+    pub what: String,
+}
+
 /// How a scenario is checked against NASA's data.
 #[derive(Clone, Debug, PartialEq)]
 pub struct VerificationSpec {
@@ -53,6 +68,8 @@ pub struct VerificationSpec {
     /// How the case resolves the documented ambiguities it meets (CASES.md section 6), if it
     /// flies more than the files as written ([`super::interpret`]).
     pub interpretations: Vec<Interpretation>,
+    /// Tools' measured departures from the case's files.
+    pub departures: Vec<Departure>,
 }
 
 impl VerificationSpec {
@@ -271,7 +288,32 @@ fn parse_spec(o: Obj, id: &str) -> Result<VerificationSpec> {
         Some(v) => interpret::parse(v, &o.path("interpretations"))?,
         None => Vec::new(),
     };
-    o.finish(&["folder", "files", "channels", "exclude", "interpretations"])?;
+    let mut departures = Vec::new();
+    if let Some(v) = o.get("departures") {
+        let arr = v
+            .as_array()
+            .ok_or_else(|| o.err("departures", "expected an array"))?;
+        for (i, d) in arr.iter().enumerate() {
+            let dobj = Obj::new(d, &format!("{}[{i}]", o.path("departures")))?;
+            let tool = dobj.string("tool")?.to_string();
+            let named = files
+                .keys()
+                .any(|name| super::tool_from_file_name(id, name).as_deref() == Some(tool.as_str()));
+            if !named {
+                return Err(dobj.err(
+                    "tool",
+                    format!("'{tool}' is not the tool of one of this case's files"),
+                ));
+            }
+            let what = dobj.string("what")?.to_string();
+            if what.trim().is_empty() {
+                return Err(dobj.err("what", "a departure needs what the tool flies written"));
+            }
+            dobj.finish(&["tool", "what"])?;
+            departures.push(Departure { tool, what });
+        }
+    }
+    o.finish(&["folder", "files", "channels", "exclude", "interpretations", "departures"])?;
     Ok(VerificationSpec {
         folder,
         id: id.to_string(),
@@ -279,5 +321,6 @@ fn parse_spec(o: Obj, id: &str) -> Result<VerificationSpec> {
         channels,
         exclude,
         interpretations,
+        departures,
     })
 }

@@ -229,6 +229,8 @@ export interface VerificationSpec {
   channels: ChannelName[];
   /** Tools left out, each with the reason (CASES.md's naming of the outlier). */
   exclude?: { tool: string; channels?: ChannelName[]; reason: string }[];
+  /** What a tool is measured to fly that the case's files do not define: said in reports, nothing flown or judged changes. */
+  departures?: { tool: string; what: string }[];
   /** Ways the case resolves the documented ambiguities of CASES.md section 6 (the files as written first). */
   interpretations?: {
     item: number;
@@ -477,6 +479,8 @@ export interface CaseReport {
   tools: string[];
   data: DataReport;
   excluded: { tool: string; channels: ChannelName[]; reason: string }[];
+  /** Tools' measured departures from the case's files (compared all the same). */
+  departures?: { tool: string; what: string }[];
   channels: ChannelReport[];
   missing: ChannelName[];
   digest: string;

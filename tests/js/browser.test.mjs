@@ -558,6 +558,10 @@ test("case 17's figures mark its burnouts and staging where the Node API's run h
       };
       return { name: `${fig.dataset.kind}:${fig.dataset.channel}`, at: times.map(share), none: share(100) };
     }), events.map((e) => e.time));
+  // The case's departures are listed beside its tools, as the report gives them.
+  const listed = await page.$$eval("#exclusions li.departure", (lis) => lis.map((li) => li.textContent));
+  assert.equal(listed.length, 3, listed.join("\n"));
+  assert.ok(listed.every((t) => t.startsWith("sim 06 departs from the case's files (compared all the same): ")), listed.join("\n"));
   assert.ok(columns.length >= 6, `${columns.length} time figures`);
   for (const c of columns) {
     // (curves cross the line in places; most of it shows)
