@@ -125,9 +125,12 @@ fn the_navion_modes_are_nelsons() {
     // docs/vehicles.md measures it on them: his longitudinal equations leave out Zq, the lift of
     // his CLq (1.3 % of the short period's frequency, 1 % of the phugoid's); his lateral
     // example computes with Cnβ = 0.0701 where the table gives 0.071 (0.6 % of the Dutch roll's
-    // frequency, 5 % of the spiral). Each bound is the larger of those and the digits. The
-    // file's forces act in stability axes, as his derivatives do (in wind axes the Dutch roll
-    // is 2 % more damped: the next test).
+    // frequency, 5 % of the spiral; 0.06 % of its damping); and the Dutch roll's damping moves
+    // 0.27 % with the trim's α of −0.057° (the side-force equation's w₀ p), US 1976's sea-level
+    // air and WGS-84's gravity against his ρ and g, and tan θ₀ in φ̇ (each measured on aloft's
+    // linear model, docs/vehicles.md). Each bound is the larger of those (their sum, where
+    // several act) and the digits. The file's forces act in stability axes, as his
+    // derivatives do (in wind axes the Dutch roll is 2 % more damped: the next test).
     let mode = modes(&navion());
     let (re, im) = mode("short period");
     close(re, -2.51, 0.02, "short period damping");
@@ -136,7 +139,7 @@ fn the_navion_modes_are_nelsons() {
     close(im, 0.213, 0.02, "phugoid frequency");
     close(re, -0.017, 0.1, "phugoid damping");
     let (re, im) = mode("Dutch roll");
-    close(re, -0.487, 0.01, "Dutch roll damping");
+    close(re, -0.487, 0.005, "Dutch roll damping");
     close(im, 2.335, 0.01, "Dutch roll frequency");
     close(mode("roll subsidence").0, -8.435, 0.01, "roll");
     close(mode("spiral").0, -0.0087, 0.06, "spiral");
@@ -154,14 +157,15 @@ fn in_wind_axes_a_sideslip_turns_the_navion_s_drag_sideways_and_damps_its_dutch_
     let mut v = navion();
     v["vehicle"]["aero"]["force_axes"] = serde_json::json!("wind");
     let wind = modes(&v);
-    // Each axes' root sits as near his equations' as the other's does: within 0.5 % (the
-    // digits, and the 0.3 % the stability-axes root differs from his −0.487 ± 2.347i by).
+    // Each within 0.4 % in damping: the 0.27 % the trim's α, the air and gravity, and tan θ₀
+    // move it (measured on aloft's linear model, docs/vehicles.md: the same in both axes) and
+    // the digits' 0.1 %; and within 0.1 % in frequency: the digits' 0.02 % and the air's 0.03 %.
     let (re, im) = wind("Dutch roll");
     let (re_s, im_s) = stability("Dutch roll");
-    close(re, -0.498, 0.005, "Dutch roll damping in wind axes");
-    close(im, 2.349, 0.005, "Dutch roll frequency in wind axes");
-    close(re_s, -0.487, 0.005, "Dutch roll damping in stability axes");
-    close(im_s, 2.347, 0.005, "Dutch roll frequency in stability axes");
+    close(re, -0.498, 0.004, "Dutch roll damping in wind axes");
+    close(im, 2.349, 0.001, "Dutch roll frequency in wind axes");
+    close(re_s, -0.487, 0.004, "Dutch roll damping in stability axes");
+    close(im_s, 2.347, 0.001, "Dutch roll frequency in stability axes");
     // And the shift between them is his: −0.011 (±0.001 of the digits).
     close(re - re_s, -0.011, 0.1, "the wind axes' extra damping");
     for name in ["short period", "phugoid"] {

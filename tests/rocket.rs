@@ -313,10 +313,15 @@ fn case_17_is_compared_with_sim06_without_a_verdict_under_both_readings_of_its_s
     let said: Vec<&str> = r.departures.iter().map(|d| d.what.as_str()).collect();
     assert_eq!(said.len(), 3, "{said:?}");
     assert!(r.departures.iter().all(|d| d.tool == "06"));
-    assert!(said[0].contains("pi (1.5 m)^2") && said[1].contains("half the burning stage's pitch-inertia rate"));
+    assert!(
+        said[0].contains("pi (1.5 m)^2") && said[1].contains("half the burning stage's pitch-inertia rate")
+    );
     assert!(said[2].contains("336.5 degR"));
     let text = check::format_case_table(&r);
-    assert!(text.contains("sim 06 departs from the case's files (compared all the same): its aerodynamic forces"), "{text}");
+    assert!(
+        text.contains("sim 06 departs from the case's files (compared all the same): its aerodynamic forces"),
+        "{text}"
+    );
 }
 
 #[test]
@@ -641,9 +646,10 @@ fn sim06_s_pitching_moment_adds_half_the_inertia_rate_of_the_burning_stage_times
         );
     }
     // Stage 1's burn: the coefficient of q_air in what lies beyond the files, by least
-    // squares, is k₁. It is held to the share of that remainder that the CM's travel in
-    // sim06's start lag (finding 1: τ = 0.265 ft/s over stage 1's thrust acceleration) can
-    // make, |Fz| ẋ_cm τ, since that offset of the CM is not in the recomputation.
+    // squares, is k₁. The recomputation leaves out one thing: sim06's start lag (finding 4:
+    // τ = 0.265 ft/s over stage 1's thrust acceleration) offsets its CM by ẋ_cm τ, a moment
+    // of at most eᵢ = |Fzᵢ| ẋ_cm τ at each sample. A remainder that size moves the
+    // least-squares coefficient by at most Σ eᵢ |qᵢ| / Σ qᵢ²: the bound.
     let burn = during(&s, 1.0..burnout1() - 0.05);
     let (num, den) = burn.iter().fold((0.0, 0.0), |(n, d), &i| {
         (n + beyond(i) * c.q_air[i], d + c.q_air[i] * c.q_air[i])
@@ -652,36 +658,74 @@ fn sim06_s_pitching_moment_adds_half_the_inertia_rate_of_the_burning_stage_times
     let tau = 0.265 * FT / (17e6 / 314_000.0);
     let cm_speed = (16.918_79 - 9.421_642) / burnout1();
     let fz = (s.get)("aero_bodyForce_lbf_Z");
-    let lag = burn.iter().map(|&i| fz[i].abs() * LBF).fold(0.0, f64::max) * cm_speed * tau;
-    let largest = burn.iter().map(|&i| beyond(i).abs()).fold(0.0, f64::max);
+    let shift = burn
+        .iter()
+        .map(|&i| fz[i].abs() * LBF * cm_speed * tau * c.q_air[i].abs())
+        .sum::<f64>()
+        / den;
     assert!(
-        (num / den / k1 - 1.0).abs() < lag / largest,
-        "sim06's stage-1 burn: {} N·m·s of q_air beyond the files, k₁ = {k1} (lag share {})",
-        num / den,
-        lag / largest
+        (num / den - k1).abs() < shift,
+        "sim06's stage-1 burn: {} N·m·s of q_air beyond the files, k₁ = {k1}, the start lag's bound {shift}",
+        num / den
     );
-    assert!(largest > 1e4, "the term is {largest} N·m in stage 1");
+    // Above the air that term is all the moment, and sim06's pitch rate grows with it (more
+    // than twofold from staging to 200 s), where aloft's stays as it was.
+    let q = (s.get)("bodyAngularRateWrtEi_deg_s_Pitch");
+    assert!(
+        q[*stage2.last().unwrap()] / q[stage2[0]] > 2.0,
+        "sim06's rate grows more than twofold"
+    );
+    let qa = (a.get)("bodyAngularRateWrtEi_deg_s_Pitch");
+    let after = during(&a, staging() + 0.05..f64::INFINITY);
+    let (first, last) = (qa[after[0]], qa[*after.last().unwrap()]);
+    assert!(
+        (last / first - 1.0).abs() < 0.01,
+        "aloft's rate above the air: {first} to {last} deg/s"
+    );
 }
 
 #[test]
 fn above_86_km_sim06_holds_the_temperature_at_336_5_degr_where_us_1976_heats_the_thermosphere() {
     // The report's temperature, speed of sound, Mach and density channels part from sim06
     // after 80 s (docs/verification.md, case 17, finding 5): sim06 follows US 1976 to 86 km
-    // and then holds 336.5 °R (186.94 K, the Standard's temperature at the top of its lower
-    // layers) at every sample above, where the Standard's thermosphere heats past 1000 °R by
-    // 150 km. Its density then falls far faster than the Standard's.
+    // and then holds 336.5 °R at every sample above (the Standard's molecular-scale
+    // temperature at 86 km, 186.946 K, rounded), where the Standard's thermosphere heats past
+    // 1000 °R by 150 km. Its density then falls far faster than the Standard's.
     let above = 86_000.0 / FT;
     let s = sim06_recording();
-    let (h, temperature) = ((s.get)("altitudeMsl_ft"), (s.get)("ambientTemperature_dgR"));
+    let (h, temperature, density) = (
+        (s.get)("altitudeMsl_ft"),
+        (s.get)("ambientTemperature_dgR"),
+        (s.get)("airDensity_slug_ft3"),
+    );
     let high: Vec<usize> = (0..s.time.len()).filter(|&i| h[i] > above).collect();
     assert!(high.len() > 1000, "{} samples above 86 km", high.len());
     for &i in &high {
         assert_eq!(temperature[i], 336.5, "sim06 at {} s, {} ft", s.time[i], h[i]);
     }
-    let below: Vec<usize> = (0..s.time.len()).filter(|&i| h[i] < above).collect();
+    // Below 80 km, where the Standard's kinetic and molecular-scale temperatures are one, it is
+    // the Standard's to the 0.001 K its tables print. (From 80 to 86 km sim06 prints the
+    // molecular-scale temperature, which the molecular weight's fall makes up to 0.04 % warmer
+    // than the kinetic one aloft gives.)
+    let standard = |h_ft: f64| aloft::atmosphere::us1976(h_ft * FT);
+    let low: Vec<usize> = (0..s.time.len()).filter(|&i| h[i] < 80_000.0 / FT).collect();
+    assert!(low.len() > 700);
+    for &i in &low {
+        let t = standard(h[i]).temperature;
+        assert!(
+            (temperature[i] / 1.8 - t).abs() < 0.001,
+            "sim06 at {} ft: {} K, US 1976 {t} K",
+            h[i],
+            temperature[i] / 1.8
+        );
+    }
+    // Its density at 200 s is far below the Standard's at its altitude.
+    let end = s.time.len() - 1;
+    let rho_standard = standard(h[end]).density * FT.powi(3) / 14.593_902_937;
     assert!(
-        below.iter().all(|&i| temperature[i] != 336.5),
-        "below 86 km it is the Standard's"
+        density[end] < 1e-3 * rho_standard,
+        "sim06 {} slug/ft³, US 1976 {rho_standard}",
+        density[end]
     );
     let mut sim = case17(|_| {});
     sim.run().unwrap();
@@ -689,10 +733,10 @@ fn above_86_km_sim06_holds_the_temperature_at_336_5_degr_where_us_1976_heats_the
         channel(&sim, "altitudeMsl_ft"),
         channel(&sim, "ambientTemperature_dgR"),
     );
-    for i in 0..ha.len() {
-        if ha[i] > 150_000.0 / FT {
-            assert!(ta[i] > 1000.0, "aloft at {} ft: {} °R", ha[i], ta[i]);
-        }
+    let thermosphere: Vec<usize> = (0..ha.len()).filter(|&i| ha[i] > 150_000.0 / FT).collect();
+    assert!(thermosphere.len() > 100, "aloft flies above 150 km");
+    for i in thermosphere {
+        assert!(ta[i] > 1000.0, "aloft at {} ft: {} °R", ha[i], ta[i]);
     }
 }
 
@@ -785,19 +829,53 @@ fn flown_with_sim06_s_two_departures_aloft_follows_sim06_closer_than_a_tenth_of_
             h_mutated - h
         );
     }
-    // As written the case differs from sim06 far more than that (45.8 kft at 200 s): the
-    // comparison the report shows resolves the mutation only to stage-1 burnout.
-    let as_written = aloft_recording(sim06_start);
-    let d = (at(&as_written, 200.0) - at(&s, 200.0)).abs();
-    assert!(
-        d > 10.0 * (at(&mutated, 200.0) - at(&twin, 200.0)).abs(),
-        "{d} ft"
-    );
-}
-
-fn sim06_start(v: &mut Value) {
-    v["initial"].as_object_mut().unwrap().remove("velocity");
-    v["initial"]["velocity_ned"] = json!(["0 m/s", "0 m/s", "-0.1 m/s"]);
+    // Neither departure alone is enough: flown with only one of them, aloft is further from
+    // sim06 at 200 s than the mutation moves it.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios");
+    let example: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("case17_as_sim06_flew_it.json")).unwrap())
+            .unwrap();
+    let moved = (at(&mutated, 200.0) - at(&twin, 200.0)).abs();
+    for (only, edit) in [
+        (
+            "the area",
+            (|v: &mut Value| {
+                v["vehicle"]["models"].as_array_mut().unwrap().pop();
+            }) as fn(&mut Value),
+        ),
+        ("the rate term", |v: &mut Value| {
+            v["vehicle"]["models"][1]
+                .as_object_mut()
+                .unwrap()
+                .remove("constants");
+        }),
+    ] {
+        let mut v = example.clone();
+        edit(&mut v);
+        let mut sim = Simulation::from_json(&v.to_string(), &models(&dir)).unwrap();
+        sim.run().unwrap();
+        let d = (at(&recording_of(&sim), 200.0) - at(&s, 200.0)).abs();
+        assert!(d > moved, "with {only} alone aloft is {d} ft from sim06 at 200 s");
+    }
+    // The case as written, from the README's start (the report's figures), resolves the
+    // mutation only to stage-1 burnout: after it the files' difference from sim06 is larger
+    // than what the mutation moves.
+    use aloft::scenario::Scenario;
+    let as_written = aloft_recording(|_| {});
+    let v: Value = serde_json::from_str(aloft::cases::json("17").unwrap()).unwrap();
+    let mut sim =
+        Simulation::new(Scenario::from_value(&v, &StageOneThrustHigh(support::models())).unwrap()).unwrap();
+    sim.run().unwrap();
+    let as_written_mutated = recording_of(&sim);
+    for (k, t) in samples.into_iter().enumerate() {
+        let d = (at(&as_written, t) - at(&s, t)).abs();
+        let moved = (at(&as_written_mutated, t) - at(&as_written, t)).abs();
+        assert_eq!(
+            d < moved,
+            k == 0,
+            "at {t} s: the files as written are {d} ft from sim06, the mutation moves them {moved} ft"
+        );
+    }
 }
 
 #[test]

@@ -276,7 +276,10 @@ fn verification_sections_are_checked() {
     let e = case_error_of(|v| {
         v["verification"]["departures"] = serde_json::json!([{"tool": "01", "what": "x", "patch": {}}]);
     });
-    assert!(e.starts_with("scenario: verification.departures[0].patch: unknown field"), "{e}");
+    assert!(
+        e.starts_with("scenario: verification.departures[0].patch: unknown field"),
+        "{e}"
+    );
     let e = case_error_of(|v| {
         v.as_object_mut().unwrap().remove("verification");
     });

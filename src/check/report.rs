@@ -186,7 +186,11 @@ pub fn format_case_table(c: &CaseReport) -> String {
         let _ = writeln!(s, "  sim {} left out of {}: {}", e.tool, what, e.reason);
     }
     for d in &c.departures {
-        let _ = writeln!(s, "  sim {} departs from the case's files (compared all the same): {}", d.tool, d.what);
+        let _ = writeln!(
+            s,
+            "  sim {} departs from the case's files (compared all the same): {}",
+            d.tool, d.what
+        );
     }
     if let Some(name) = &c.interpretation {
         let _ = writeln!(s, "  figures below: interpretation '{name}'");

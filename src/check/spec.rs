@@ -313,7 +313,14 @@ fn parse_spec(o: Obj, id: &str) -> Result<VerificationSpec> {
             departures.push(Departure { tool, what });
         }
     }
-    o.finish(&["folder", "files", "channels", "exclude", "interpretations", "departures"])?;
+    o.finish(&[
+        "folder",
+        "files",
+        "channels",
+        "exclude",
+        "interpretations",
+        "departures",
+    ])?;
     Ok(VerificationSpec {
         folder,
         id: id.to_string(),

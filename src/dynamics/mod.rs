@@ -45,11 +45,12 @@
 //!
 //! NASA's two-stage package defines none of them, and CASES.md notes that none appear
 //! intended. Adding one would fly a different vehicle from the one its files describe.
-//! sim06, the one NASA tool with data for case 17, flies one such term: half the burning
-//! stage's inertia rate times the pitch rate relative to the air, with the rate's sign,
-//! and stage 2's goes on after its burnout (docs/verification.md, case 17, measured from
-//! its CSV). aloft does not; examples/scenarios/case17_as_sim06_flew_it.json adds it as a
-//! model of its own, to show the rest of the difference from sim06 is small.
+//! sim06, the one NASA tool with data for case 17, flies a moment no file defines, shaped
+//! like a mass-rate term but none of those above: half the burning stage's inertia rate
+//! times the pitch rate relative to the air, with the rate's sign, stage 2's going on after
+//! its burnout (docs/verification.md, case 17, measured from its CSV). aloft does not;
+//! examples/scenarios/case17_as_sim06_flew_it.json adds it as a model of its own, to show
+//! that the rest of the difference from sim06 is small.
 //!
 //! The quaternion is normalised wherever it is used, and the integrators project it back
 //! to unit norm after every step.
