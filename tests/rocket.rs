@@ -319,7 +319,9 @@ fn case_17_is_compared_with_sim06_without_a_verdict_under_both_readings_of_its_s
     assert!(said[2].contains("336.5 degR"));
     let text = check::format_case_table(&r);
     assert!(
-        text.contains("sim 06 departs from the case's files (compared all the same): its aerodynamic forces"),
+        text.contains(
+            "sim 06 departs from the case's files (compared all the same): reference area pi (1.5 m)^2"
+        ),
         "{text}"
     );
 }

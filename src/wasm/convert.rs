@@ -270,6 +270,8 @@ pub fn model_files(v: &JsValue, what: &str) -> Result<Vec<(String, String)>, JsE
     )
 }
 
+// verifyCase's, which the page's module leaves out.
+#[cfg(not(feature = "web"))]
 /// Case `id`'s NASA files, `{ "Atmos_<id>_sim_<nn>.csv": "CSV text", ... }`, as
 /// (name, text) pairs sorted by name. Anything else (a `Map`, an array, a name that is not
 /// one of this case's NASA files) is an error, so a typo never passes as "no data".

@@ -3,9 +3,18 @@
 
 use wasm_bindgen::prelude::*;
 
-use super::convert::{argument_json, files, model_files as read_model_files, string_arg, to_js};
+#[cfg(not(feature = "web"))]
+use super::convert::{argument_json, files, model_files as read_model_files};
+use super::convert::{string_arg, to_js};
 use super::js_error;
-use crate::check::{self, Report};
+use crate::check;
+#[cfg(not(feature = "web"))]
+use crate::check::Report;
+
+// The web page verifies through `CaseView` and shows reports itself: the functions below
+// marked `not(feature = "web")` (verifying a case in one call, a report as text or JSON, the
+// file-name and folder helpers) are the npm package's and are left out of the page's module,
+// whose first visit is held to 0.5 MB.
 
 /// Ids of every defined check-case, in order.
 #[wasm_bindgen(js_name = caseIds)]
@@ -24,6 +33,7 @@ pub fn case_scenario(
     to_js(&v)
 }
 
+#[cfg(not(feature = "web"))]
 /// NASA's folder name of a check-case under `Atmospheric_checkcases/`.
 #[wasm_bindgen(js_name = caseFolder)]
 pub fn case_folder(#[wasm_bindgen(unchecked_param_type = "string")] id: JsValue) -> Result<String, JsError> {
@@ -41,6 +51,7 @@ pub fn case_model_files(
     crate::cases::model_references(&id).map_err(js_error)
 }
 
+#[cfg(not(feature = "web"))]
 /// Whether `fileName` is one of case `id`'s NASA files (`Atmos_<id>_sim_<nn>.csv`); returns
 /// the tool number, or `undefined`.
 #[wasm_bindgen(js_name = toolFromFileName)]
@@ -53,6 +64,7 @@ pub fn tool_from_file_name(
     Ok(check::tool_from_file_name(&id, &file_name))
 }
 
+#[cfg(not(feature = "web"))]
 /// Run check-case `id` and compare it with NASA's files, passed as text (`toolFiles`: the
 /// tools' CSVs; `modelFiles`: the DAVE-ML files the case names, see `caseModelFiles`).
 /// Without tool files the case still runs: a case that pins its NASA files (see
@@ -77,12 +89,14 @@ pub fn verify_case(
     to_js(&report)
 }
 
+#[cfg(not(feature = "web"))]
 /// A report object (as `verifyCase` returns it, or parsed from `aloft verify --json`).
 fn report_arg(report: &JsValue) -> Result<Report, JsError> {
     let value = argument_json(report, "report")?;
     serde_json::from_value(value).map_err(|e| JsError::new(&format!("report: {e}")))
 }
 
+#[cfg(not(feature = "web"))]
 /// The readable table `aloft verify` prints for a report, with its summary line (and the
 /// run time when `seconds` is given).
 #[wasm_bindgen(js_name = formatReport)]
@@ -94,6 +108,7 @@ pub fn format_report(
     Ok(report.to_text(seconds))
 }
 
+#[cfg(not(feature = "web"))]
 /// The report as the exact JSON text `aloft verify --json` prints.
 #[wasm_bindgen(js_name = reportJson)]
 pub fn report_json(
