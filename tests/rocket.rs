@@ -757,26 +757,147 @@ impl<F: aloft::scenario::Files> aloft::scenario::Files for StageOneThrustHigh<F>
     }
 }
 
-/// examples/scenarios/case17_as_sim06_flew_it.json, through `files` (given the examples folder).
-fn as_sim06_flew_it<F: aloft::scenario::Files>(files: impl Fn(&std::path::Path) -> F) -> Recording {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios");
-    let text = std::fs::read_to_string(dir.join("case17_as_sim06_flew_it.json")).unwrap();
-    let mut sim = Simulation::from_json(&text, &files(&dir)).unwrap();
+/// A run of scenario `v` to its end, its model files read through `files`.
+fn flown(v: &Value, files: &dyn aloft::scenario::Files) -> Simulation {
+    let mut sim = Simulation::new(aloft::scenario::Scenario::from_value(v, files).unwrap()).unwrap();
     sim.run().unwrap();
-    recording_of(&sim)
+    sim
+}
+
+fn sim06_start(v: &mut Value) {
+    v["initial"].as_object_mut().unwrap().remove("velocity");
+    v["initial"]["velocity_ned"] = json!(["0 m/s", "0 m/s", "-0.1 m/s"]);
+}
+
+/// The reference the twin's vehicle names its rate moment by.
+const RATE_MOMENT: &str = "sim06_rate_moment.dml";
+
+/// The rate moment sim06 flies, as a DAVE-ML model of the vehicle's own (a diagnostic).
+const SIM06_RATE_MOMENT_DML: &str = r#"<?xml version="1.0" encoding="UTF-8"?>
+<!DOCTYPE DAVEfunc PUBLIC "-//AIAA//DTD for Flight Dynamic Models - Functions 2.0//EN"
+          "http://www.daveml.org/DTDs/2p0/DAVEfunc.dtd">
+<DAVEfunc xmlns="http://daveml.org/2010/DAVEML">
+  <fileHeader name="The pitching moment sim06 flies in NESC case 17 that no file of the case defines">
+    <author name="aloft" org="aloft"/>
+    <creationDate date="2026-12-24"/>
+    <description>
+      A diagnostic, not part of NESC case 17. Measured from sim06's CSV (docs/verification.md,
+      "Case 17 against sim06, measured"; tests/rocket.rs): beside the files' aerodynamic moment,
+      sim06 flies a pitching moment equal to half the rate at which the burning stage's pitch
+      inertia falls, times the pitch rate relative to the air, with the sign of that rate (it
+      feeds the rotation instead of damping it). Stage 1's term ends at its burnout; stage 2's
+      starts at staging and goes on after its burnout, as sim06 flies it. The inertia's rate is
+      the inertia model's change over a stage's propellant (twostage_inertia.dml) times the mass
+      flow T/(Isp g0), with standard gravity g0 = 9.80665 m/s2 (the propulsion model's own
+      mass flow uses 9.8066; sim06's moment matches 9.80665 to 2e-8 and 9.8066 only to 5e-6).
+    </description>
+  </fileHeader>
+
+  <variableDef name="stage1firing_flag" varID="stg1firing" units="nd">
+    <description>Stage 1 is firing (1) or not (0)</description>
+    <isInput/>
+  </variableDef>
+  <variableDef name="rocketHasStaged" varID="staged" units="nd">
+    <description>Stage 1 has been dropped (1) or not (0)</description>
+    <isInput/>
+  </variableDef>
+  <variableDef name="bodyAngularRate_Pitch" varID="q" units="rad_s">
+    <description>Body pitch rate relative to the air mass</description>
+    <isInput/>
+  </variableDef>
+
+  <variableDef name="stage1IyyFull" varID="iyy1Full" units="kgm2" initialValue="33501637.473461"/>
+  <variableDef name="stage1IyyEmpty" varID="iyy1Empty" units="kgm2" initialValue="10886636.572139"/>
+  <variableDef name="stage2IyyFull" varID="iyy2Full" units="kgm2" initialValue="941063.762626"/>
+  <variableDef name="stage2IyyEmpty" varID="iyy2Empty" units="kgm2" initialValue="212384.868421"/>
+  <variableDef name="stage1Propellant" varID="cap1" units="kg" initialValue="180000"/>
+  <variableDef name="stage2Propellant" varID="cap2" units="kg" initialValue="80000"/>
+  <variableDef name="stage1Thrust" varID="thrust1" units="N" initialValue="17000000"/>
+  <variableDef name="stage2Thrust" varID="thrust2" units="N" initialValue="5000000"/>
+  <variableDef name="stage1Isp" varID="isp1" units="s" initialValue="360"/>
+  <variableDef name="stage2Isp" varID="isp2" units="s" initialValue="390"/>
+  <variableDef name="standardGravity" varID="g0" units="m_s2" initialValue="9.80665"/>
+
+  <variableDef name="stage1HalfInertiaRate" varID="k1" units="kgm2_s">
+    <description>Half of stage 1's pitch-inertia rate, (Iyy full - Iyy empty) T / (Isp g0 propellant) / 2</description>
+    <calculation>
+      <math xmlns="http://www.w3.org/1998/Math/MathML">
+        <apply><divide/>
+          <apply><times/><apply><minus/><ci>iyy1Full</ci><ci>iyy1Empty</ci></apply><ci>thrust1</ci></apply>
+          <apply><times/><cn>2</cn><ci>isp1</ci><ci>g0</ci><ci>cap1</ci></apply>
+        </apply>
+      </math>
+    </calculation>
+  </variableDef>
+  <variableDef name="stage2HalfInertiaRate" varID="k2" units="kgm2_s">
+    <description>Half of stage 2's pitch-inertia rate, (Iyy full - Iyy empty) T / (Isp g0 propellant) / 2</description>
+    <calculation>
+      <math xmlns="http://www.w3.org/1998/Math/MathML">
+        <apply><divide/>
+          <apply><times/><apply><minus/><ci>iyy2Full</ci><ci>iyy2Empty</ci></apply><ci>thrust2</ci></apply>
+          <apply><times/><cn>2</cn><ci>isp2</ci><ci>g0</ci><ci>cap2</ci></apply>
+        </apply>
+      </math>
+    </calculation>
+  </variableDef>
+
+  <variableDef name="thrustBodyMoment_Pitch" varID="moment" units="Nm">
+    <description>The moment: (stage 1 firing k1 + staged k2) q</description>
+    <calculation>
+      <math xmlns="http://www.w3.org/1998/Math/MathML">
+        <apply><times/>
+          <apply><plus/>
+            <apply><times/><ci>stg1firing</ci><ci>k1</ci></apply>
+            <apply><times/><ci>staged</ci><ci>k2</ci></apply>
+          </apply>
+          <ci>q</ci>
+        </apply>
+      </math>
+    </calculation>
+    <isOutput/>
+  </variableDef>
+</DAVEfunc>
+"#;
+
+/// The files `inner` reads, and the twin's rate moment under [`RATE_MOMENT`].
+struct WithRateMoment<F>(F);
+impl<F: aloft::scenario::Files> aloft::scenario::Files for WithRateMoment<F> {
+    fn read(&self, reference: &str) -> Result<String, String> {
+        if reference == RATE_MOMENT {
+            return Ok(SIM06_RATE_MOMENT_DML.to_string());
+        }
+        self.0.read(reference)
+    }
+}
+
+/// Case 17 as sim06 flew it, a diagnostic and not the case: from sim06's start (reading 4b),
+/// with the two departures from the files the tests above measure: the reference area of the
+/// 3 m diameter (a `constants` entry of twostage_aero.dml) and the rate moment (the model
+/// [`SIM06_RATE_MOMENT_DML`], read through [`WithRateMoment`]).
+fn as_sim06_flew_it() -> Value {
+    let mut v: Value = serde_json::from_str(aloft::cases::json("17").unwrap()).unwrap();
+    sim06_start(&mut v);
+    v["vehicle"]["models"][1]["constants"] = json!({ "sref": SIM06_S_M2 });
+    v["vehicle"]["models"]
+        .as_array_mut()
+        .unwrap()
+        .push(json!({ "dml": RATE_MOMENT }));
+    v
 }
 
 #[test]
 fn flown_with_sim06_s_two_departures_aloft_follows_sim06_closer_than_a_tenth_of_a_percent_of_thrust_moves_it()
 {
-    // examples/scenarios/case17_as_sim06_flew_it.json flies the case from sim06's start with
-    // the two departures the tests above measure. It is a diagnostic, not the case: the
-    // departures are read from the data it is compared with. What it shows is that the rest of
-    // the physics resolves a 0.1 % model change against sim06: at each event and at 200 s, a
+    // The twin ([`as_sim06_flew_it`]) is a diagnostic, not the case: the departures it flies
+    // are read from the data it is compared with. What it shows is that the rest of the
+    // physics resolves a 0.1 % model change against sim06: at each event and at 200 s, a
     // stage-1 thrust ×1.001 moves the altitude more than the twin differs from sim06.
-    let models = |dir: &std::path::Path| support::data::ModelFiles::new(&support::nesc_dir(), dir);
-    let twin = as_sim06_flew_it(models);
-    let mutated = as_sim06_flew_it(|dir| StageOneThrustHigh(models(dir)));
+    let models = WithRateMoment(support::models());
+    let twin = recording_of(&flown(&as_sim06_flew_it(), &models));
+    let mutated = recording_of(&flown(
+        &as_sim06_flew_it(),
+        &StageOneThrustHigh(WithRateMoment(support::models())),
+    ));
     let s = sim06_recording();
 
     // The twin flies what the measurement found: its aerodynamic moment is the files' with
@@ -833,10 +954,6 @@ fn flown_with_sim06_s_two_departures_aloft_follows_sim06_closer_than_a_tenth_of_
     }
     // Neither departure alone is enough: flown with only one of them, aloft is further from
     // sim06 at 200 s than the mutation moves it.
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/scenarios");
-    let example: Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("case17_as_sim06_flew_it.json")).unwrap())
-            .unwrap();
     let moved = (at(&mutated, 200.0) - at(&twin, 200.0)).abs();
     for (only, edit) in [
         (
@@ -852,23 +969,17 @@ fn flown_with_sim06_s_two_departures_aloft_follows_sim06_closer_than_a_tenth_of_
                 .remove("constants");
         }),
     ] {
-        let mut v = example.clone();
+        let mut v = as_sim06_flew_it();
         edit(&mut v);
-        let mut sim = Simulation::from_json(&v.to_string(), &models(&dir)).unwrap();
-        sim.run().unwrap();
-        let d = (at(&recording_of(&sim), 200.0) - at(&s, 200.0)).abs();
+        let d = (at(&recording_of(&flown(&v, &models)), 200.0) - at(&s, 200.0)).abs();
         assert!(d > moved, "with {only} alone aloft is {d} ft from sim06 at 200 s");
     }
     // The case as written, from the README's start (the report's figures), resolves the
     // mutation only to stage-1 burnout: after it the files' difference from sim06 is larger
     // than what the mutation moves.
-    use aloft::scenario::Scenario;
     let as_written = aloft_recording(|_| {});
     let v: Value = serde_json::from_str(aloft::cases::json("17").unwrap()).unwrap();
-    let mut sim =
-        Simulation::new(Scenario::from_value(&v, &StageOneThrustHigh(support::models())).unwrap()).unwrap();
-    sim.run().unwrap();
-    let as_written_mutated = recording_of(&sim);
+    let as_written_mutated = recording_of(&flown(&v, &StageOneThrustHigh(support::models())));
     for (k, t) in samples.into_iter().enumerate() {
         let d = (at(&as_written, t) - at(&s, t)).abs();
         let moved = (at(&as_written_mutated, t) - at(&as_written, t)).abs();
@@ -885,11 +996,8 @@ fn a_tenth_of_a_percent_more_stage_1_thrust_moves_every_event_far_beyond_its_tol
     // docs/verification.md, case 17: at constant Isp the same propellant burns 0.1 % sooner,
     // so each event comes burnout1/1001 = 37 ms early: 3.7e4 times the 1e-6 s the burnout
     // test holds the events to.
-    use aloft::scenario::Scenario;
     let v: Value = serde_json::from_str(aloft::cases::json("17").unwrap()).unwrap();
-    let mut sim =
-        Simulation::new(Scenario::from_value(&v, &StageOneThrustHigh(support::models())).unwrap()).unwrap();
-    sim.run().unwrap();
+    let sim = flown(&v, &StageOneThrustHigh(support::models()));
     let early = burnout1() - burnout1() / 1.001;
     for (name, nominal) in [
         ("stage 1 burnout", burnout1()),

@@ -48,9 +48,9 @@
 //! sim06, the one NASA tool with data for case 17, flies a moment no file defines, shaped
 //! like a mass-rate term but none of those above: half the burning stage's inertia rate
 //! times the pitch rate relative to the air, with the rate's sign, stage 2's going on after
-//! its burnout (docs/verification.md, case 17, measured from its CSV). aloft does not;
-//! examples/scenarios/case17_as_sim06_flew_it.json adds it as a model of its own, to show
-//! that the rest of the difference from sim06 is small.
+//! its burnout (docs/verification.md, case 17, measured from its CSV). aloft does not; a
+//! diagnostic in tests/rocket.rs adds it as a model of the vehicle's own, to show that the
+//! rest of the difference from sim06 is small.
 //!
 //! The quaternion is normalised wherever it is used, and the integrators project it back
 //! to unit norm after every step.
