@@ -244,74 +244,64 @@ fn parse_spec(o: Obj, id: &str) -> Result<VerificationSpec> {
         return Err(o.err("channels", "a verification compares at least one channel"));
     }
     let mut exclude = Vec::new();
-    if let Some(v) = o.get("exclude") {
-        let arr = v
-            .as_array()
-            .ok_or_else(|| o.err("exclude", "expected an array"))?;
-        for (i, e) in arr.iter().enumerate() {
-            let eo = Obj::new(e, &format!("{}[{i}]", o.path("exclude")))?;
-            let tool = eo.string("tool")?.to_string();
-            if tool.is_empty() || !tool.bytes().all(|b| b.is_ascii_digit()) {
-                return Err(eo.err(
-                    "tool",
-                    format!("'{tool}' is not a NASA tool number such as \"02\""),
-                ));
-            }
-            let reason = eo.string("reason")?.to_string();
-            if reason.trim().is_empty() {
-                return Err(eo.err("reason", "an exclusion needs its reason written"));
-            }
-            let mut chans = Vec::new();
-            if let Some(cv) = eo.get("channels") {
-                let ca = cv
-                    .as_array()
-                    .ok_or_else(|| eo.err("channels", "expected an array"))?;
-                for c in ca {
-                    let name = c
-                        .as_str()
-                        .ok_or_else(|| eo.err("channels", "expected channel names"))?;
-                    if !channels.iter().any(|x| x == name) {
-                        return Err(eo.err("channels", format!("'{name}' is not a compared channel")));
-                    }
-                    chans.push(name.to_string());
-                }
-            }
-            eo.finish(&["tool", "channels", "reason"])?;
-            exclude.push(Exclusion {
-                tool,
-                channels: chans,
-                reason,
-            });
+    for eo in o.opt_objects("exclude")? {
+        let eo = eo?;
+        let tool = eo.string("tool")?.to_string();
+        if tool.is_empty() || !tool.bytes().all(|b| b.is_ascii_digit()) {
+            return Err(eo.err(
+                "tool",
+                format!("'{tool}' is not a NASA tool number such as \"02\""),
+            ));
         }
+        let reason = eo.string("reason")?.to_string();
+        if reason.trim().is_empty() {
+            return Err(eo.err("reason", "an exclusion needs its reason written"));
+        }
+        let mut chans = Vec::new();
+        if let Some(cv) = eo.get("channels") {
+            let ca = cv
+                .as_array()
+                .ok_or_else(|| eo.err("channels", "expected an array"))?;
+            for c in ca {
+                let name = c
+                    .as_str()
+                    .ok_or_else(|| eo.err("channels", "expected channel names"))?;
+                if !channels.iter().any(|x| x == name) {
+                    return Err(eo.err("channels", format!("'{name}' is not a compared channel")));
+                }
+                chans.push(name.to_string());
+            }
+        }
+        eo.finish(&["tool", "channels", "reason"])?;
+        exclude.push(Exclusion {
+            tool,
+            channels: chans,
+            reason,
+        });
     }
     let interpretations = match o.get("interpretations") {
         Some(v) => interpret::parse(v, &o.path("interpretations"))?,
         None => Vec::new(),
     };
     let mut departures = Vec::new();
-    if let Some(v) = o.get("departures") {
-        let arr = v
-            .as_array()
-            .ok_or_else(|| o.err("departures", "expected an array"))?;
-        for (i, d) in arr.iter().enumerate() {
-            let dobj = Obj::new(d, &format!("{}[{i}]", o.path("departures")))?;
-            let tool = dobj.string("tool")?.to_string();
-            let named = files
-                .keys()
-                .any(|name| super::tool_from_file_name(id, name).as_deref() == Some(tool.as_str()));
-            if !named {
-                return Err(dobj.err(
-                    "tool",
-                    format!("'{tool}' is not the tool of one of this case's files"),
-                ));
-            }
-            let what = dobj.string("what")?.to_string();
-            if what.trim().is_empty() {
-                return Err(dobj.err("what", "a departure needs what the tool flies written"));
-            }
-            dobj.finish(&["tool", "what"])?;
-            departures.push(Departure { tool, what });
+    for dobj in o.opt_objects("departures")? {
+        let dobj = dobj?;
+        let tool = dobj.string("tool")?.to_string();
+        let named = files
+            .keys()
+            .any(|name| super::tool_from_file_name(id, name).as_deref() == Some(tool.as_str()));
+        if !named {
+            return Err(dobj.err(
+                "tool",
+                format!("'{tool}' is not the tool of one of this case's files"),
+            ));
         }
+        let what = dobj.string("what")?.to_string();
+        if what.trim().is_empty() {
+            return Err(dobj.err("what", "a departure needs what the tool flies written"));
+        }
+        dobj.finish(&["tool", "what"])?;
+        departures.push(Departure { tool, what });
     }
     o.finish(&[
         "folder",

@@ -1252,43 +1252,40 @@ fn parse_vehicle(o: Obj, files: &dyn Files, start: &Start) -> Result<Vehicle> {
         }
         inputs.finish(&[])?;
     }
-    if let Some(v) = o.get("states") {
-        let arr = v.as_array().ok_or_else(|| o.err("states", "expected an array"))?;
-        for (i, st) in arr.iter().enumerate() {
-            let so = Obj::new(st, &format!("{}[{i}]", o.path("states")))?;
-            let name = so.string("name")?.to_string();
-            let (derivative, times) = match so.get("derivative") {
-                Some(Value::Object(_)) => {
-                    let d = so.obj("derivative")?;
-                    if d.get("output").is_some() {
-                        // A model output, multiplied by a vehicle input if `times` names one.
-                        let output = d.string("output")?.to_string();
-                        let times = d.opt_string("times")?.map(str::to_string);
-                        d.finish(&["output", "times"])?;
-                        (StateRate::Output(output), times)
-                    } else {
-                        let course = d.quantity("ground_velocity_right_of", D::Angle)?;
-                        d.finish(&["ground_velocity_right_of", "output", "times"])?;
-                        (StateRate::RightOfCourse(course), None)
-                    }
+    for so in o.opt_objects("states")? {
+        let so = so?;
+        let name = so.string("name")?.to_string();
+        let (derivative, times) = match so.get("derivative") {
+            Some(Value::Object(_)) => {
+                let d = so.obj("derivative")?;
+                if d.get("output").is_some() {
+                    // A model output, multiplied by a vehicle input if `times` names one.
+                    let output = d.string("output")?.to_string();
+                    let times = d.opt_string("times")?.map(str::to_string);
+                    d.finish(&["output", "times"])?;
+                    (StateRate::Output(output), times)
+                } else {
+                    let course = d.quantity("ground_velocity_right_of", D::Angle)?;
+                    d.finish(&["ground_velocity_right_of", "output", "times"])?;
+                    (StateRate::RightOfCourse(course), None)
                 }
-                _ => (StateRate::Output(so.string("derivative")?.to_string()), None),
-            };
-            let value = |key: &'static str| -> Result<Option<VehicleValue>> {
-                so.get(key).map(|v| parse_value(v, &so.path(key))).transpose()
-            };
-            let initial = value("initial")?.unwrap_or(VehicleValue::Number(0.0));
-            let (min, max) = (value("min")?, value("max")?);
-            so.finish(&["name", "derivative", "initial", "min", "max"])?;
-            spec.states.push(StateSpec {
-                name,
-                derivative,
-                times,
-                initial,
-                min,
-                max,
-            });
-        }
+            }
+            _ => (StateRate::Output(so.string("derivative")?.to_string()), None),
+        };
+        let value = |key: &'static str| -> Result<Option<VehicleValue>> {
+            so.get(key).map(|v| parse_value(v, &so.path(key))).transpose()
+        };
+        let initial = value("initial")?.unwrap_or(VehicleValue::Number(0.0));
+        let (min, max) = (value("min")?, value("max")?);
+        so.finish(&["name", "derivative", "initial", "min", "max"])?;
+        spec.states.push(StateSpec {
+            name,
+            derivative,
+            times,
+            initial,
+            min,
+            max,
+        });
     }
     match (o.get("mass"), o.get("inertia")) {
         (None, None) => {

@@ -186,6 +186,24 @@ impl<'a> Obj<'a> {
         self.get(key).map(|v| Obj::new(v, &self.path(key))).transpose()
     }
 
+    /// The elements of the optional array `key`, each read as an object at its own path
+    /// (`key[i]`), in order and one at a time (an element that is not an object is an error
+    /// when it is reached); none when `key` is absent.
+    pub(crate) fn opt_objects(
+        &self,
+        key: &'static str,
+    ) -> Result<impl Iterator<Item = Result<Obj<'a>>> + 'a> {
+        let arr: &'a [Value] = match self.get(key) {
+            None => &[],
+            Some(v) => v.as_array().ok_or_else(|| self.err(key, "expected an array"))?,
+        };
+        let path = self.path(key);
+        Ok(arr
+            .iter()
+            .enumerate()
+            .map(move |(i, e)| Obj::new(e, &format!("{path}[{i}]"))))
+    }
+
     pub(crate) fn string(&self, key: &'static str) -> Result<&'a str> {
         let v = self.require(key)?;
         v.as_str()
