@@ -407,11 +407,7 @@ mod tests {
     #[test]
     fn each_term_is_its_derivative_times_its_variable() {
         let m = model();
-        let w = Wiring {
-            controls: vec![(0, 1.0), (1, 1.0)],
-            throttle: Some((2, 1.0)),
-            rho0: 1.2,
-        };
+        let w = wiring();
         // Level, α = 0: lift straight up (−z), drag along −x.
         let fc = FlightCondition {
             airspeed: 50.0,
@@ -437,6 +433,19 @@ mod tests {
         assert!((thrust.force - DVec3::new(250.0, 0.0, 0.0)).length() < 1e-12);
         assert!((thrust.moment - DVec3::new(0.0, 125.0, 0.0)).length() < 1e-12);
     }
+
+    /// The vehicle inputs [`model`]'s two controls and throttle read: inputs 0, 1 and 2, in
+    /// the units they are declared in, at sea-level density 1.2 kg/m³.
+    fn wiring() -> Wiring {
+        Wiring {
+            controls: vec![(0, 1.0), (1, 1.0)],
+            throttle: Some((2, 1.0)),
+            rho0: 1.2,
+        }
+    }
+
+    /// Deflections of 3 and −2 deg, and 70 % throttle.
+    const INPUTS: [f64; 3] = [3.0, -2.0, 0.7];
 
     /// The model with α̇ terms in every force (the drag's through CL too, by a polar) and in
     /// the pitching moment.
@@ -477,12 +486,7 @@ mod tests {
 
     #[test]
     fn in_stability_axes_the_side_force_is_along_body_y_and_the_drag_along_v_in_the_plane_of_symmetry() {
-        let w = Wiring {
-            controls: vec![(0, 1.0), (1, 1.0)],
-            throttle: Some((2, 1.0)),
-            rho0: 1.2,
-        };
-        let inputs = [3.0, -2.0, 0.7];
+        let (w, inputs) = (wiring(), INPUTS);
         let fc = flight();
         let mut m = model();
         m.coefficients[2].beta = -0.6;
@@ -535,12 +539,7 @@ mod tests {
             force_axes: axes,
             ..with_alpha_dot(2.5)
         };
-        let w = Wiring {
-            controls: vec![(0, 1.0), (1, 1.0)],
-            throttle: Some((2, 1.0)),
-            rho0: 1.2,
-        };
-        let inputs = [3.0, -2.0, 0.7];
+        let (w, inputs) = (wiring(), INPUTS);
         let fc = flight();
         let mass = 150.0;
         // Every other contact force: some other model's, and the external one.
