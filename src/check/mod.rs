@@ -234,27 +234,6 @@ impl Status {
     }
 }
 
-/// A tool left out of a case or of some of its channels.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct ExclusionNote {
-    /// Tool number.
-    pub tool: String,
-    /// Channels (empty: the whole case).
-    pub channels: Vec<String>,
-    /// Why.
-    pub reason: String,
-}
-
-/// What a tool is measured to fly that the case's files do not define, as the case file
-/// says it ([`Departure`]).
-#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
-pub struct DepartureNote {
-    /// Tool number.
-    pub tool: String,
-    /// What it flies, and where that is measured.
-    pub what: String,
-}
-
 /// Verification of one case.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct CaseReport {
@@ -269,10 +248,10 @@ pub struct CaseReport {
     /// What was done with the files given.
     pub data: DataReport,
     /// Tools left out, with reasons.
-    pub excluded: Vec<ExclusionNote>,
+    pub excluded: Vec<Exclusion>,
     /// Tools' measured departures from the case's files (compared all the same).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
-    pub departures: Vec<DepartureNote>,
+    pub departures: Vec<Departure>,
     /// Per-channel figures, in the case file's order.
     pub channels: Vec<ChannelReport>,
     /// Compared channels that no tool reports.
@@ -410,15 +389,6 @@ pub fn compare_case(
     data: DataReport,
 ) -> CaseReport {
     let scenario = sim.scenario();
-    let excluded = spec
-        .exclude
-        .iter()
-        .map(|e| ExclusionNote {
-            tool: e.tool.clone(),
-            channels: e.channels.clone(),
-            reason: e.reason.clone(),
-        })
-        .collect();
     let refs: Vec<&ToolData> = tools.iter().collect();
     let mut channels = Vec::new();
     let mut missing = Vec::new();
@@ -482,15 +452,8 @@ pub fn compare_case(
         status,
         tools: tools.iter().map(|t| t.tool.clone()).collect(),
         data,
-        excluded,
-        departures: spec
-            .departures
-            .iter()
-            .map(|d| DepartureNote {
-                tool: d.tool.clone(),
-                what: d.what.clone(),
-            })
-            .collect(),
+        excluded: spec.exclude.clone(),
+        departures: spec.departures.clone(),
         channels,
         missing,
         digest: format!("{:016x}", sim.recorder().digest()),

@@ -23,6 +23,7 @@
 
 use std::collections::BTreeMap;
 
+use serde::{Deserialize, Serialize};
 use serde_json::Value;
 
 use super::interpret::{self, Interpretation};
@@ -30,8 +31,9 @@ use crate::error::{Error, Result};
 use crate::scenario::reader::Obj;
 use crate::scenario::{Files, Scenario};
 
-/// A tool (or one of its channels) left out of a case's comparison, with the reason.
-#[derive(Clone, Debug, PartialEq)]
+/// A tool (or one of its channels) left out of a case's comparison, with the reason (as the
+/// case file gives it, and as reports say it).
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Exclusion {
     /// NASA tool number as in the file names, for example `"02"`.
     pub tool: String,
@@ -43,7 +45,7 @@ pub struct Exclusion {
 
 /// What a tool is measured to fly that the case's files do not define (said in reports; it
 /// changes nothing flown or judged).
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Departure {
     /// NASA tool number as in the file names, for example `"06"`.
     pub tool: String,
